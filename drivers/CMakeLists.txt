@@ -1,0 +1,1 @@
+netrec_add_subdirs()
