@@ -1,0 +1,120 @@
+// Configuration of the recovery controller: fixed parameters, apart from runtime state.
+// Defaults are the paper's numbers (§V) where the paper gives one; the others are marked
+// "(netrec)" and explained in docs/CONTROLLER.md.
+//
+// Frames: {n} is local NED (x north, y east, z down, metres) at the scenario origin; the path
+// frame {p} of the virtual runway is R_z(course) about {n}'s z axis at `runway.origin_ned_m`:
+// x^p along-track (direction of flight), y^p cross-track to the right, z^p down.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace netrec::control {
+
+struct RunwayConfig {
+  Eigen::Vector3d origin_ned_m = Eigen::Vector3d::Zero();  // p_{p/n}^n: runway origin, at runway altitude
+  double course_rad = 0.0;                                 // psi: runway course about NED z
+};
+
+// Along-track profile (eq. 2) and its timing (Fig. 6).
+struct ProfileConfig {
+  double duration_s = 12.0;            // t_f - t_0 (Fig. 7)
+  double distance_m = 40.0;            // D = p(t_f) - p(t_0): net travel during the profile (Fig. 7)
+  double net_impact_speed_mps = 7.0;   // v(t_f): net along-track speed at the catch (§V)
+  double catch_point_m = 100.0;        // rc: along-track catch point in {p} (netrec)
+  double nominal_aircraft_speed_mps = 15.0;  // for config validation and planning (§V)
+  double min_aircraft_speed_mps = 8.0;       // below this the aircraft is not approaching (netrec)
+  // Along-track position feedback on the profile (1/s). The paper runs the profile open loop
+  // (0); a small gain removes drift from velocity-tracking lag (netrec).
+  double position_gain_per_s = 0.0;
+};
+
+// Cross-track pure-pursuit PID (eq. 1), diagonal gains for (y^p, z^p).
+struct CrossTrackConfig {
+  Eigen::Vector2d kp_per_s = {0.8, 0.8};
+  Eigen::Vector2d ki_per_s2 = {0.05, 0.05};
+  Eigen::Vector2d kd = {0.2, 0.2};           // s * (1/s) = dimensionless
+  double derivative_filter_s = 0.2;          // first-order filter time constant on the D term
+  double integral_limit_mps = 1.0;           // |Ki * integral| clamp per axis (anti-windup)
+  double max_speed_mps = 4.0;                // cross-track velocity command clamp per axis
+};
+
+// Formation control (eq. 8-10) and the multirotors' physical limits.
+struct FormationConfig {
+  std::array<double, 2> mass_kg = {6.0, 6.0};                  // m_i (§V)
+  Eigen::Vector3d velocity_gain_n_per_mps = {9.0, 9.0, 9.0};   // K_i diagonal (netrec)
+  Eigen::Vector3d consensus_gain_n_per_m = {1.5, 1.5, 1.5};    // K_p of eq. 10 diagonal (netrec)
+  double length_m = 5.0;                // l of eq. 9: multirotor separation = net width (§V)
+  double angle_from_course_rad = 1.5707963267948966;  // psi_n - psi: net across the runway
+  double net_center_below_m = 2.5;      // height offset of p-bar below the multirotor centroid
+  double max_thrust_n = 117.72;         // per multirotor: hover at half thrust, 2 * 6 kg * g (§V)
+  double max_tilt_rad = 0.6108652381980153;  // 35 deg: |F_xy| <= -F_z tan(max_tilt) (netrec)
+  double gravity_mps2 = 9.81;
+};
+
+struct SupervisorConfig {
+  // Net area used by the catch rule, with a margin inside its edges.
+  double net_width_m = 5.0;
+  double net_height_m = 3.0;
+  double catch_margin_m = 0.25;
+  // "net_area": catch when the aircraft reaches the centroid's along-track position inside the
+  // net area. "net_area_and_tension": additionally the summed wire tension must rise by
+  // catch_tension_rise_n within catch_confirm_s, or it counts as a miss.
+  std::string catch_rule = "net_area";
+  double catch_tension_rise_n = 10.0;
+  double catch_confirm_s = 0.5;
+  int max_attempts = 3;                 // N: attempts before STOP
+  double hold_tolerance_m = 1.0;        // net within this of the hold point to arm APPROACH
+  double hold_speed_tolerance_mps = 0.5;
+  double approach_window_m = 300.0;     // arm APPROACH when the aircraft is within this behind r0
+  double max_lateral_m = 10.0;          // aircraft off the runway beyond this cross-track bound
+  double max_vertical_m = 5.0;
+  double min_separation_m = 1.5;        // projected aircraft-multirotor distance that aborts
+  double proximity_horizon_s = 3.0;
+  double start_timeout_s = 3.0;         // START aborts when no crossing by t_f + this
+  double vehicle_timeout_s = 0.5;       // vehicle sample older than this is stale
+  double tension_timeout_s = 0.5;       // tension sensor silent for longer aborts
+  double abort_hold_s = 2.0;            // minimum time in ABORT before a retry
+  double abort_climb_m = 5.0;           // net climbs this much in ABORT
+  double brake_decel_mps2 = 2.0;        // peak deceleration of the CATCH/ABORT braking profile
+  double reposition_speed_mps = 3.0;    // along-track speed limit when returning to hold
+  double hold_gain_per_s = 0.5;         // along-track P gain toward the hold point
+  double multirotor_fault_stop_s = 2.0; // multirotor input bad this long in ABORT -> STOP
+};
+
+// Plausibility bounds: inputs outside are rejected with a reason, never used.
+struct InputLimits {
+  double max_abs_position_m = 1.0e5;
+  double max_speed_mps = 100.0;
+  double max_wire_force_n = 2000.0;
+  double max_future_s = 0.1;            // sample time later than the step time by more
+};
+
+struct ControllerConfig {
+  RunwayConfig runway;
+  ProfileConfig profile;
+  CrossTrackConfig cross_track;
+  FormationConfig formation;
+  SupervisorConfig supervisor;
+  InputLimits limits;
+};
+
+// Thrown for a bad [controller] table or an inconsistent config; what() names the key
+// ("controller.profile.duration_s") and, when known, the source line.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Problems with a config, one message per bad field; empty when usable.
+std::vector<std::string> validate(const ControllerConfig& config);
+
+// parse_controller_config(const toml::table&) is in controller_config_toml.h, so that users of
+// the controller do not compile toml++.
+
+}  // namespace netrec::control
