@@ -1,0 +1,11 @@
+# netrec_render: offscreen OSMesa renderer of a catch (sim/render/scene.h), PNG via libpng,
+# snapshot recorder with contact sheet. Include as "render/scene.h", "render/snapshot_recorder.h".
+# Links OSMesa only (no libGL/GLX/EGL): OSMesa exports the GL entry points itself.
+add_library(netrec_render
+  camera.cpp
+  font.cpp
+  image.cpp
+  renderer.cpp
+  snapshot_recorder.cpp)
+target_include_directories(netrec_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(netrec_render PRIVATE PkgConfig::OSMESA PNG::PNG netrec_options)
