@@ -3,6 +3,7 @@
 # Links OSMesa only (no libGL/GLX/EGL): OSMesa exports the GL entry points itself.
 add_library(netrec_render
   camera.cpp
+  demo_scene.cpp
   font.cpp
   image.cpp
   renderer.cpp

@@ -45,6 +45,11 @@ Camera side_camera(const Scene& s) {
   c.name = "side";
   const Vec3 f = course_axis(s);
   const Vec3 right{-f.y, f.x, 0.0};
+  // From the right of the track and kSideYaw behind the perpendicular: the net (a plane across
+  // the track) is seen obliquely instead of edge-on, and the approaching aircraft is in view.
+  constexpr double kSideYaw = 0.61;  // 35 deg
+  const Vec3 dir = right * std::cos(kSideYaw) - f * std::sin(kSideYaw);  // target -> eye
+  const Vec3 horiz{-dir.y, dir.x, 0.0};                                    // image x axis
   std::vector<Vec3> pts = framed_points(s, false);
   if (pts.empty()) pts.push_back(s.runway.origin_ned_m);
   Vec3 lo = pts[0], hi = pts[0];
@@ -53,15 +58,16 @@ Camera side_camera(const Scene& s) {
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   const Vec3 centre = (lo + hi) * 0.5;
-  // Extent seen from the side: along-track span and vertical span (plus a margin).
-  double along = 0.0, vert = hi.z - lo.z;
-  for (const Vec3& p : pts) along = std::max(along, std::abs(dot(p - centre, f)) * 2.0);
+  // Extent seen from the camera: horizontal image-axis span and vertical span.
+  double across = 0.0;
+  const double vert = hi.z - lo.z;
+  for (const Vec3& p : pts) across = std::max(across, std::abs(dot(p - centre, horiz)) * 2.0);
   const double aspect = 16.0 / 9.0;
   const double half_tan = std::tan(c.fov_y_rad / 2.0);
-  const double need_v = std::max(vert, along / aspect) * 1.4 + 2.0;
+  const double need_v = std::max(vert, across / aspect) * 1.4 + 2.0;
   const double dist = std::clamp(need_v / (2.0 * half_tan), 10.0, 400.0);
   c.target_ned_m = centre;
-  c.eye_ned_m = centre + right * dist + Vec3{0.0, 0.0, -0.15 * dist};
+  c.eye_ned_m = centre + dir * dist + Vec3{0.0, 0.0, -0.15 * dist};
   return c;
 }
 

@@ -19,8 +19,9 @@ struct Camera {
   double far_m = 3000.0;
 };
 
-// Side camera: looks at the catch from the side (perpendicular to the runway course, from the
-// right of the along-track axis), framed on the multirotors, the net and the aircraft.
+// Side camera: looks at the catch from the right of the along-track axis, 35 deg behind the
+// perpendicular (so the net across the track is not edge-on), framed on the multirotors, the net
+// and the aircraft when it is within 40 m of them.
 Camera side_camera(const Scene& scene);
 // Chase camera: behind and above the aircraft along the runway course, looking at the net.
 Camera chase_camera(const Scene& scene);
