@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "controller_config.h"
+#include "formation_controller.h"
 #include "supervisor_state.h"
 
 namespace netrec::control {
@@ -51,18 +52,6 @@ struct ControllerInputs {
   VehicleInput aircraft;                     // the fixed-wing UAV
   std::array<VehicleInput, 2> multirotor;    // multirotor 1 (index 0) and 2 (index 1)
   std::array<WireForceInput, 2> wire;        // wire of multirotor 1 and 2
-};
-
-// Formation-controller output for one multirotor (matches netrec::setpoint_t).
-struct Setpoint {
-  // F_i of eq. 5c/8: inertial control force in {n}; includes gravity compensation
-  // (-m_i g) and the wire-force feed-forward (-tau_L,i), after saturation.
-  Eigen::Vector3d force_ned_n = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_ned_mps2 = Eigen::Vector3d::Zero();    // F_i / m_i
-  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();  // common desired velocity v_d (eq. 3)
-  bool saturated = false;       // force_ned_n was clipped to the thrust or tilt limit
-  bool active = false;          // false: no authority (INIT/STOP, own input invalid): hold position
-  bool feedforward_used = false;  // false: wire force invalid or stale, tau_L,i dropped
 };
 
 struct ControllerOutputs {

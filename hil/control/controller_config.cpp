@@ -1,0 +1,109 @@
+#include "controller_config.h"
+
+#include <cmath>
+
+namespace netrec::control {
+namespace {
+
+void positive(std::vector<std::string>& errs, const char* key, double v) {
+  if (!std::isfinite(v) || !(v > 0.0)) errs.push_back(std::string(key) + ": must be finite and > 0");
+}
+void non_negative(std::vector<std::string>& errs, const char* key, double v) {
+  if (!std::isfinite(v) || v < 0.0) errs.push_back(std::string(key) + ": must be finite and >= 0");
+}
+template <int N>
+void non_negative(std::vector<std::string>& errs, const char* key, const Eigen::Matrix<double, N, 1>& v) {
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(v(i)) || v(i) < 0.0) {
+      errs.push_back(std::string(key) + "[" + std::to_string(i) + "]: must be finite and >= 0");
+    }
+  }
+}
+void finite(std::vector<std::string>& errs, const char* key, double v) {
+  if (!std::isfinite(v)) errs.push_back(std::string(key) + ": must be finite");
+}
+
+}  // namespace
+
+std::vector<std::string> validate(const ControllerConfig& c) {
+  std::vector<std::string> e;
+  for (int i = 0; i < 3; ++i) finite(e, "controller.runway.origin_ned_m", c.runway.origin_ned_m(i));
+  finite(e, "controller.runway.course_rad", c.runway.course_rad);
+
+  const ProfileConfig& p = c.profile;
+  positive(e, "controller.profile.duration_s", p.duration_s);
+  positive(e, "controller.profile.distance_m", p.distance_m);
+  non_negative(e, "controller.profile.net_impact_speed_mps", p.net_impact_speed_mps);
+  finite(e, "controller.profile.catch_point_m", p.catch_point_m);
+  positive(e, "controller.profile.nominal_aircraft_speed_mps", p.nominal_aircraft_speed_mps);
+  positive(e, "controller.profile.min_aircraft_speed_mps", p.min_aircraft_speed_mps);
+  non_negative(e, "controller.profile.position_gain_per_s", p.position_gain_per_s);
+  if (e.empty() && !(p.nominal_aircraft_speed_mps * p.duration_s > p.distance_m)) {
+    e.push_back("controller.profile: nominal_aircraft_speed_mps * duration_s must exceed distance_m "
+                "(the aircraft must start behind the net)");
+  }
+  if (e.empty() && !(p.net_impact_speed_mps < p.nominal_aircraft_speed_mps)) {
+    e.push_back("controller.profile.net_impact_speed_mps: must be below nominal_aircraft_speed_mps");
+  }
+
+  const CrossTrackConfig& x = c.cross_track;
+  non_negative<2>(e, "controller.cross_track.kp_per_s", x.kp_per_s);
+  non_negative<2>(e, "controller.cross_track.ki_per_s2", x.ki_per_s2);
+  non_negative<2>(e, "controller.cross_track.kd", x.kd);
+  non_negative(e, "controller.cross_track.derivative_filter_s", x.derivative_filter_s);
+  non_negative(e, "controller.cross_track.integral_limit_mps", x.integral_limit_mps);
+  positive(e, "controller.cross_track.max_speed_mps", x.max_speed_mps);
+
+  const FormationConfig& f = c.formation;
+  positive(e, "controller.formation.mass_kg[0]", f.mass_kg[0]);
+  positive(e, "controller.formation.mass_kg[1]", f.mass_kg[1]);
+  non_negative<3>(e, "controller.formation.velocity_gain_n_per_mps", f.velocity_gain_n_per_mps);
+  non_negative<3>(e, "controller.formation.consensus_gain_n_per_m", f.consensus_gain_n_per_m);
+  positive(e, "controller.formation.length_m", f.length_m);
+  finite(e, "controller.formation.angle_from_course_rad", f.angle_from_course_rad);
+  finite(e, "controller.formation.net_center_below_m", f.net_center_below_m);
+  positive(e, "controller.formation.max_thrust_n", f.max_thrust_n);
+  if (!(f.max_tilt_rad > 0.0 && f.max_tilt_rad < 1.5707963267948966)) {
+    e.push_back("controller.formation.max_tilt_rad: must be in (0, pi/2)");
+  }
+  positive(e, "controller.formation.gravity_mps2", f.gravity_mps2);
+
+  const SupervisorConfig& s = c.supervisor;
+  positive(e, "controller.supervisor.net_width_m", s.net_width_m);
+  positive(e, "controller.supervisor.net_height_m", s.net_height_m);
+  non_negative(e, "controller.supervisor.catch_margin_m", s.catch_margin_m);
+  if (std::isfinite(s.catch_margin_m) && 2.0 * s.catch_margin_m >= std::min(s.net_width_m, s.net_height_m)) {
+    e.push_back("controller.supervisor.catch_margin_m: leaves no catch area inside the net");
+  }
+  if (s.catch_rule != "net_area" && s.catch_rule != "net_area_and_tension") {
+    e.push_back("controller.supervisor.catch_rule: \"" + s.catch_rule +
+                "\" is not one of \"net_area\", \"net_area_and_tension\"");
+  }
+  positive(e, "controller.supervisor.catch_tension_rise_n", s.catch_tension_rise_n);
+  positive(e, "controller.supervisor.catch_confirm_s", s.catch_confirm_s);
+  if (s.max_attempts < 1 || s.max_attempts > 100) e.push_back("controller.supervisor.max_attempts: must be in 1..100");
+  positive(e, "controller.supervisor.hold_tolerance_m", s.hold_tolerance_m);
+  positive(e, "controller.supervisor.hold_speed_tolerance_mps", s.hold_speed_tolerance_mps);
+  positive(e, "controller.supervisor.approach_window_m", s.approach_window_m);
+  positive(e, "controller.supervisor.max_lateral_m", s.max_lateral_m);
+  positive(e, "controller.supervisor.max_vertical_m", s.max_vertical_m);
+  non_negative(e, "controller.supervisor.min_separation_m", s.min_separation_m);
+  non_negative(e, "controller.supervisor.proximity_horizon_s", s.proximity_horizon_s);
+  non_negative(e, "controller.supervisor.start_timeout_s", s.start_timeout_s);
+  positive(e, "controller.supervisor.vehicle_timeout_s", s.vehicle_timeout_s);
+  positive(e, "controller.supervisor.tension_timeout_s", s.tension_timeout_s);
+  non_negative(e, "controller.supervisor.abort_hold_s", s.abort_hold_s);
+  finite(e, "controller.supervisor.abort_climb_m", s.abort_climb_m);
+  positive(e, "controller.supervisor.brake_decel_mps2", s.brake_decel_mps2);
+  positive(e, "controller.supervisor.reposition_speed_mps", s.reposition_speed_mps);
+  non_negative(e, "controller.supervisor.hold_gain_per_s", s.hold_gain_per_s);
+  non_negative(e, "controller.supervisor.multirotor_fault_stop_s", s.multirotor_fault_stop_s);
+
+  positive(e, "controller.limits.max_abs_position_m", c.limits.max_abs_position_m);
+  positive(e, "controller.limits.max_speed_mps", c.limits.max_speed_mps);
+  positive(e, "controller.limits.max_wire_force_n", c.limits.max_wire_force_n);
+  non_negative(e, "controller.limits.max_future_s", c.limits.max_future_s);
+  return e;
+}
+
+}  // namespace netrec::control
