@@ -1,0 +1,15 @@
+# netrec_sim: the Bullet world of the recovery (multirotors, wires, net, hooked aircraft, wind),
+# its configuration parser and the real-time pacer. docs/SIMULATOR.md.
+add_library(netrec_sim
+  src/sim_config.cpp
+  src/world.cpp
+  src/pacer.cpp
+  src/truth.cpp)
+target_include_directories(netrec_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(netrec_sim PUBLIC netrec_sim_sensors PRIVATE netrec_bullet tomlplusplus::tomlplusplus netrec_options)
+
+# Scene export for the renderer (sim/render/scene.h), only when that component exists.
+if(TARGET netrec_render)
+  add_library(netrec_sim_scene src/scene_export.cpp)
+  target_link_libraries(netrec_sim_scene PUBLIC netrec_sim netrec_render PRIVATE netrec_options)
+endif()
