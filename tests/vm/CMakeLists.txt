@@ -1,0 +1,58 @@
+# Tests against a real Linux SocketCAN stack (label `vm`). Each test runs through
+# scripts/vcan-vm: directly on the host's vcan when its kernel has AF_CAN, otherwise inside a
+# throwaway qemu VM booting Debian's kernel (see docs/VCAN_VM.md). Where no VM can run at all
+# (qemu / linux-image-amd64 not installed) vcan-vm exits 77 and CTest reports the test as
+# skipped, with vcan-vm's reason in the output.
+#
+# netrec_vm_test(NAME <name> SOURCES <files...> [LIBS <targets...>] [TIMEOUT <s>] [CPUS <n>]
+#                [ARGS <args...>])
+#   builds a GoogleTest binary on the host (project flags, never -march=native: the guest CPU
+#   lacks AVX-512) and registers `vcan-vm -- <binary> [ARGS]` as a CTest test.
+# netrec_vm_script_test(NAME <name> SCRIPT <file> [TIMEOUT <s>])
+#   a shell test that calls scripts/vcan-vm itself (exit 77 = skipped).
+set(NETREC_VCAN_VM ${CMAKE_SOURCE_DIR}/scripts/vcan-vm)
+set(NETREC_VM_CACHE ${CMAKE_BINARY_DIR}/vm)
+set(NETREC_VM_ENV "NETREC_TEST_DATA=${NETREC_TEST_DATA};NETREC_PYTHON=${NETREC_PYTHON};NETREC_BIN=${CMAKE_BINARY_DIR}/bin;NETREC_SOURCE_DIR=${CMAKE_SOURCE_DIR};NETREC_VM_CACHE=${NETREC_VM_CACHE}")
+
+function(netrec_vm_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;CPUS" "SOURCES;LIBS;ARGS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_CPUS)
+    set(T_CPUS 2)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock
+                                          Threads::Threads netrec_options)
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_compile_definitions(${T_NAME} PRIVATE
+    NETREC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NETREC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # vcan-vm's hard timeout a little under CTest's, so a hung guest is reported by vcan-vm.
+  math(EXPR _vm_timeout "${T_TIMEOUT} - 10")
+  add_test(NAME ${T_NAME}
+           COMMAND ${NETREC_VCAN_VM} --skip-code 77 --cache ${NETREC_VM_CACHE} --work ${CMAKE_BINARY_DIR}
+                   --cpus ${T_CPUS} --timeout ${_vm_timeout} -- $<TARGET_FILE:${T_NAME}> ${T_ARGS}
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS vm TIMEOUT ${T_TIMEOUT} SKIP_RETURN_CODE 77
+    PROCESSORS ${T_CPUS}
+    SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests"
+    ENVIRONMENT "${NETREC_VM_ENV}")
+endfunction()
+
+function(netrec_vm_script_test)
+  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT" "" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_test(NAME ${T_NAME} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${T_SCRIPT}
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS vm TIMEOUT ${T_TIMEOUT} SKIP_RETURN_CODE 77
+    PROCESSORS 2 ENVIRONMENT "${NETREC_VM_ENV};NETREC_VCAN_VM=${NETREC_VCAN_VM}")
+endfunction()
+
+# The runner itself: exit codes, streams, cwd/env, shares, timeout, VM failure, direct mode.
+netrec_vm_script_test(NAME test_vm_runner SCRIPT test_vm_runner.sh TIMEOUT 150)
+# The guest's kernel CAN stack and can-utils as peers, raw sockets only (no netrec code): when a
+# backend test fails, this one says whether the environment or our code is at fault.
+netrec_vm_test(NAME test_vm_kernel_can SOURCES test_vm_kernel_can.cpp TIMEOUT 90)
