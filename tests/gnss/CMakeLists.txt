@@ -1,2 +1,3 @@
 # GNSS parser / encoder / position-source tests (labels: unit, integration; budget < 3 min total).
 netrec_add_gtest(NAME test_gnss_files SOURCES test_gnss_files.cpp LIBS netrec_gnss LABELS integration TIMEOUT 120)
+netrec_add_gtest(NAME test_gnss_pyref SOURCES test_pyref_agree.cpp LIBS netrec_gnss LABELS integration TIMEOUT 120)
