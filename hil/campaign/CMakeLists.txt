@@ -1,0 +1,18 @@
+# netrec_campaign: campaign files, deterministic expansion/sharding, scenario writing (toml++),
+# criteria, process pool, results/merge/baseline, JUnit and HTML report. Binary netrec-campaign.
+add_library(netrec_campaign
+  campaign_run.cpp
+  campaign_spec.cpp
+  criteria.cpp
+  expand.cpp
+  junit.cpp
+  report_html.cpp
+  results.cpp
+  runner.cpp
+  scenario_writer.cpp)
+target_include_directories(netrec_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(netrec_campaign PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json PRIVATE netrec_options)
+
+add_executable(netrec-campaign main.cpp)
+target_link_libraries(netrec-campaign PRIVATE netrec_campaign CLI11::CLI11 netrec_options)
+target_compile_definitions(netrec-campaign PRIVATE NETREC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
