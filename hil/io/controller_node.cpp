@@ -1,0 +1,46 @@
+#include "netrec/io/controller_node.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "netrec/io/channels.h"
+#include "netrec/io/conversions.h"
+
+namespace netrec::io {
+
+ControllerNode::ControllerNode(control::ControllerConfig config, NodeConfig node, lcmlog::MessageBus& bus)
+    : controller_(std::move(config)), node_(std::move(node)), bus_(bus) {
+  if (!(node_.rate_hz > 0.0) || !std::isfinite(node_.rate_hz)) {
+    throw std::invalid_argument("controller rate_hz must be > 0");
+  }
+  period_us_ = static_cast<int64_t>(std::llround(1e6 / node_.rate_hz));
+}
+
+void ControllerNode::on_input(const TimedInput& in) {
+  assembler_.push(in);
+  ++inputs_;
+}
+
+int64_t ControllerNode::next_tick_after(int64_t t_us) const {
+  const int64_t k = t_us >= 0 ? t_us / period_us_ + 1 : -((-t_us) / period_us_);
+  return k * period_us_;
+}
+
+const control::ControllerOutputs& ControllerNode::tick(int64_t t_us) {
+  last_ = controller_.step(assembler_.build(to_seconds(t_us)));
+  ++ticks_;
+  for (int i = 0; i < 2; ++i) {
+    const auto m = to_setpoint_msg(last_.setpoint[static_cast<size_t>(i)], i, t_us, seq_setpoint_[i]++, node_.source_id);
+    bus_.publish(setpoint_channel(i), lcmlog::encode(m), t_us);
+  }
+  for (const auto& tr : last_.transitions) {
+    const auto e = to_supervisor_event_msg(tr, t_us, seq_event_++, node_.source_id);
+    bus_.publish(kSupervisorEventChannel, lcmlog::encode(e), t_us);
+  }
+  // Published last: in a log it marks "the controller stepped here" (netrec-replay uses it).
+  const auto s = to_supervisor_state_msg(last_, t_us, seq_state_++, node_.source_id);
+  bus_.publish(kSupervisorStateChannel, lcmlog::encode(s), t_us);
+  return last_;
+}
+
+}  // namespace netrec::io

@@ -1,0 +1,54 @@
+// The controller behind a message bus: inputs in, RecoveryController::step at a fixed rate,
+// setpoints + supervisor state/events out. One class for every mode — netrec-controller (live
+// or fed by lcm-logplayer), the lockstep runner and netrec-replay all drive this, so the code
+// that flies is the code that is tested and replayed.
+//
+// Inputs: on_input() with TimedInputs from any InputSource (the node cannot tell them apart).
+// Outputs on `bus` at each tick(t_us), published with bus time t_us:
+//   SETPOINT_MR1, SETPOINT_MR2, SUPERVISOR_STATE, and SUPERVISOR_EVENT per transition.
+// Time: tick(t_us) is called by the owner; the node never reads a clock. Ticks fall on
+// multiples of period_us (aligned to t = 0) so a replay reproduces the schedule.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "control/recovery_controller.h"
+#include "netrec/io/input_assembler.h"
+#include "netrec/io/timed_input.h"
+#include "netrec/lcmlog/message_bus.h"
+
+namespace netrec::io {
+
+struct NodeConfig {
+  double rate_hz = 100.0;
+  std::string source_id = "controller";
+};
+
+class ControllerNode {
+ public:
+  ControllerNode(control::ControllerConfig config, NodeConfig node, lcmlog::MessageBus& bus);
+  void on_input(const TimedInput& in);
+  const control::ControllerOutputs& tick(int64_t t_us);
+  int64_t period_us() const { return period_us_; }
+  // First tick time strictly after t_us.
+  int64_t next_tick_after(int64_t t_us) const;
+  const control::RecoveryController& controller() const { return controller_; }
+  const control::ControllerOutputs& last() const { return last_; }
+  uint64_t ticks() const { return ticks_; }
+  uint64_t inputs() const { return inputs_; }
+
+ private:
+  control::RecoveryController controller_;
+  NodeConfig node_;
+  lcmlog::MessageBus& bus_;
+  InputAssembler assembler_;
+  int64_t period_us_;
+  control::ControllerOutputs last_;
+  uint64_t ticks_ = 0, inputs_ = 0;
+  int64_t seq_setpoint_[2] = {0, 0};
+  int64_t seq_state_ = 0, seq_event_ = 0;
+};
+
+}  // namespace netrec::io

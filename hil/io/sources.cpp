@@ -1,0 +1,136 @@
+#include "netrec/io/sources.h"
+
+#include <stdexcept>
+
+#include "netrec/dataflash/dataflash_parser.h"
+#include "netrec/dataflash/dataflash_vehicle.h"
+#include "netrec/io/channels.h"
+#include "netrec/lcmlog/lcm_log_parser.h"
+
+namespace netrec::io {
+namespace {
+bool starts_with(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+bool ends_with(const std::string& s, const std::string& suf) {
+  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+template <typename T>
+bool decode_into(std::span<const uint8_t> data, int64_t arrival_us, TimedInput& out) {
+  T m;
+  if (!lcmlog::decode(data, m)) return false;
+  out.arrival_us = arrival_us;
+  out.msg = std::move(m);
+  return true;
+}
+}  // namespace
+
+bool decode_input(const std::string& channel, std::span<const uint8_t> data, int64_t arrival_us, TimedInput& out) {
+  if (starts_with(channel, "STATE_")) return decode_into<netrec::vehicle_state_t>(data, arrival_us, out);
+  if (starts_with(channel, "GNSS_")) return decode_into<netrec::gnss_fix_t>(data, arrival_us, out);
+  if (starts_with(channel, "TENSION_")) return decode_into<netrec::wire_tension_t>(data, arrival_us, out);
+  return false;
+}
+
+std::string url_base(const std::string& url) {
+  const auto q = url.find('?');
+  return q == std::string::npos ? url : url.substr(0, q);
+}
+
+std::string url_param(const std::string& url, const std::string& key, const std::string& def) {
+  const auto q = url.find('?');
+  if (q == std::string::npos) return def;
+  size_t pos = q + 1;
+  while (pos <= url.size()) {
+    auto amp = url.find('&', pos);
+    if (amp == std::string::npos) amp = url.size();
+    const std::string kv = url.substr(pos, amp - pos);
+    const auto eq = kv.find('=');
+    if (kv.substr(0, eq) == key) return eq == std::string::npos ? std::string("1") : kv.substr(eq + 1);
+    pos = amp + 1;
+  }
+  return def;
+}
+
+BusSource::BusSource(lcmlog::MessageBus& bus, std::unique_ptr<lcmlog::MessageBus> owned)
+    : owned_(std::move(owned)), bus_(bus) {
+  bus_.subscribe(kInputChannelsRegex, [this](const lcmlog::BusMessage& m) {
+    TimedInput in;
+    if (decode_input(m.channel, m.data, m.t_us, in)) {
+      queue_.push_back(std::move(in));
+    } else {
+      ++errors_;
+    }
+  });
+}
+
+void BusSource::poll(int64_t /*until_us*/, std::vector<TimedInput>& out) {
+  if (owned_) owned_->dispatch(0);
+  while (!queue_.empty()) {
+    out.push_back(std::move(queue_.front()));
+    queue_.pop_front();
+  }
+}
+
+LcmLogSource::LcmLogSource(const std::string& path) : path_(path) {
+  const auto f = lcmlog::read_lcm_log(path);
+  errors_ = f.stats.resyncs + (f.stats.truncated ? 1 : 0);
+  for (const auto& ev : f.events) {
+    TimedInput in;
+    if (decode_input(ev.channel, ev.data, ev.timestamp_us, in)) {
+      inputs_.push_back(std::move(in));
+    } else if (std::regex_match(ev.channel, std::regex(kInputChannelsRegex))) {
+      ++errors_;
+    }
+  }
+}
+
+void LcmLogSource::poll(int64_t until_us, std::vector<TimedInput>& out) {
+  while (next_ < inputs_.size() && inputs_[next_].arrival_us <= until_us) out.push_back(inputs_[next_++]);
+}
+
+std::optional<int64_t> LcmLogSource::next_arrival_us() const {
+  if (next_ >= inputs_.size()) return std::nullopt;
+  return inputs_[next_].arrival_us;
+}
+
+DataFlashSource::DataFlashSource(const std::string& path, int vehicle_id) : path_(path) {
+  dataflash::DataFlashParser parser;
+  const auto f = dataflash::read_dataflash(path, parser);
+  errors_ = f.stats.resyncs + f.stats.bad_formats;
+  dataflash::VehicleExtractConfig cfg;
+  cfg.vehicle_id = static_cast<int8_t>(vehicle_id);
+  cfg.source_id = "dataflash:" + path;
+  dataflash::DataFlashVehicleExtractor ex(cfg);
+  for (const auto& m : f.messages) ex.push(m);
+  for (auto& s : ex.take()) {
+    TimedInput in;
+    in.arrival_us = s.header.t_us;
+    in.msg = std::move(s);
+    inputs_.push_back(std::move(in));
+  }
+}
+
+void DataFlashSource::poll(int64_t until_us, std::vector<TimedInput>& out) {
+  while (next_ < inputs_.size() && inputs_[next_].arrival_us <= until_us) out.push_back(inputs_[next_++]);
+}
+
+std::optional<int64_t> DataFlashSource::next_arrival_us() const {
+  if (next_ >= inputs_.size()) return std::nullopt;
+  return inputs_[next_].arrival_us;
+}
+
+std::unique_ptr<InputSource> open_source(const std::string& url) {
+  const std::string base = url_base(url);
+  if (starts_with(url, "lcm:")) {
+    auto bus = lcmlog::open_bus(url.substr(4));
+    auto* raw = bus.get();
+    return std::make_unique<BusSource>(*raw, std::move(bus));
+  }
+  if (starts_with(base, "lcmlog:")) return std::make_unique<LcmLogSource>(base.substr(7));
+  if (ends_with(base, ".lcmlog") || ends_with(base, ".lcm")) return std::make_unique<LcmLogSource>(base);
+  const int vehicle = std::stoi(url_param(url, "vehicle", "0"));
+  if (starts_with(base, "dataflash:")) return std::make_unique<DataFlashSource>(base.substr(10), vehicle);
+  if (ends_with(base, ".bin") || ends_with(base, ".BIN")) return std::make_unique<DataFlashSource>(base, vehicle);
+  throw std::invalid_argument(url + ": unknown input source (expected lcm:, lcmlog:, dataflash:, candump:, socketcan://, ubx:, rtklib:, tcp://)");
+}
+
+}  // namespace netrec::io

@@ -1,0 +1,61 @@
+// The raw files of a run directory besides the LCM log: can.log (candump -l format, every CAN
+// frame), gnss_<vehicle>.ubx|.pos (receiver bytes per vehicle), summary.json.
+// Every write goes to the kernel at once (write(2) per record), so a killed run keeps all
+// records written before the kill; summary.json is written to a temporary file and renamed, so
+// readers never see half a summary.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace netrec::runner {
+
+class AppendFile {
+ public:
+  explicit AppendFile(const std::string& path);  // creates/truncates; throws naming the path
+  ~AppendFile();
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+  void write(const void* data, size_t n);
+  void close();
+  uint64_t bytes() const { return bytes_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  uint64_t bytes_ = 0;
+};
+
+class OutputFiles {
+ public:
+  // gnss_format "ubx" -> .ubx files, "rtklib" -> .pos files.
+  OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface = "can0");
+  // t_us on the run's clock; frame as candump writes it ("123#DEADBEEF").
+  void can_frame(int64_t t_us, const std::string& frame);
+  void gnss_bytes(int vehicle, const std::vector<uint8_t>& bytes);
+  void close();
+  // {"lcm_log":..., "candump":..., "gnss": {"fw":..., "mr1":..., "mr2":...}} relative paths.
+  nlohmann::json manifest() const;
+  void write_summary(const nlohmann::json& j) const;
+  uint64_t can_frames() const { return can_frames_; }
+
+ private:
+  std::string dir_;
+  std::string iface_;
+  std::string gnss_ext_;
+  AppendFile can_;
+  std::array<std::unique_ptr<AppendFile>, 3> gnss_;
+  uint64_t can_frames_ = 0;
+};
+
+// Formats a candump -l line: "(0000000012.345678) can0 123#DEADBEEF\n".
+std::string candump_line(int64_t t_us, const std::string& iface, const std::string& frame);
+// Writes JSON atomically (tmp + rename). Throws naming the path.
+void write_json_file(const std::string& path, const nlohmann::json& j);
+
+}  // namespace netrec::runner

@@ -1,0 +1,58 @@
+// A scenario file (TOML): everything one catch needs. Tables:
+//   [scenario]  name, description, duration_s, settle_after_end_s          (netrec-hil)
+//   [hil]       controller_rate_hz, sensors, truth_rate_hz, gnss_format   (netrec-hil)
+//   [faults]    lcm_loss, tension_silent_after_s, tension_silent_wire, gnss_float_after_s
+//   [controller.*]  the recovery controller (hil/control/controller_config_toml.h)
+//   [world] [multirotor] [net] [wires] [aircraft] [hooks] [wind] [sensors]  the simulator
+// Unknown tables or keys anywhere are errors naming the key and line (a campaign typo is loud).
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "control/controller_config.h"
+#include "netrec/sim/sim_config.hpp"
+
+namespace netrec::runner {
+
+struct ScenarioMeta {
+  std::string name = "unnamed";
+  std::string description;
+  double duration_s = 30.0;
+  double settle_after_end_s = 2.0;
+};
+
+struct HilConfig {
+  double controller_rate_hz = 100.0;
+  std::string sensors = "drivers";  // "drivers" | "truth"
+  double truth_rate_hz = 100.0;
+  std::string gnss_format = "ubx";  // "ubx" | "rtklib"
+};
+
+struct FaultConfig {
+  double lcm_loss = 0.0;
+  double tension_silent_after_s = -1.0;
+  int tension_silent_wire = 0;
+  double gnss_float_after_s = -1.0;
+};
+
+struct Scenario {
+  std::string path;
+  ScenarioMeta meta;
+  HilConfig hil;
+  FaultConfig faults;
+  sim::SimConfig sim;
+  control::ControllerConfig controller;
+};
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and validates a scenario file; `overrides` are "dotted.key=value" TOML assignments applied
+// first (e.g. "faults.lcm_loss=0.05"). Throws ScenarioError naming the file and key.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace netrec::runner

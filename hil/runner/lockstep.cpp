@@ -1,0 +1,185 @@
+#include "netrec/runner/lockstep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "netrec/io/channels.h"
+#include "netrec/io/controller_node.h"
+#include "netrec/io/sources.h"
+#include "netrec/lcmlog/lcm_log_writer.h"
+#include "netrec/lcmlog/message_bus.h"
+#include "netrec/lcmlog/recorder.h"
+#include "netrec/runner/output_files.h"
+#include "netrec/runner/scorer.h"
+#include "netrec/runner/sensor_pipeline.h"
+#include "netrec/runner/snapshots.h"
+#include "netrec/runner/truth_msg.h"
+#include "netrec/setpoint_t.hpp"
+#include "netrec/sim/world.hpp"
+
+namespace netrec::runner {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
+  namespace fs = std::filesystem;
+  fs::create_directories(opt.out_dir);
+  const auto wall0 = Clock::now();
+  double t_physics = 0, t_sensors = 0, t_controller = 0, t_render = 0, t_io = 0;
+
+  OutputFiles files(opt.out_dir, sc.hil.gnss_format);
+  lcmlog::InprocBus bus;
+  lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string());
+  lcmlog::Recorder recorder(bus, log_writer);
+  // Fault: message loss on the controller's input channels, before anyone (recorder included)
+  // sees them, so the log holds exactly what the controller received.
+  lcmlog::LossyBus input_bus(bus, sc.faults.lcm_loss, opt.seed ^ 0x5EEDu, io::kInputChannelsRegex);
+
+  io::BusSource source(bus);  // the controller reads the bus like any other source
+  io::NodeConfig node_cfg;
+  node_cfg.rate_hz = sc.hil.controller_rate_hz;
+  io::ControllerNode node(sc.controller, node_cfg, bus);
+
+  sim::World world(sc.sim, opt.seed);
+  // Setpoints -> simulator (held until the next tick; inactive setpoints leave the vehicle to
+  // its autopilot's setpoint timeout, i.e. hover in place).
+  bus.subscribe("SETPOINT_(MR1|MR2)", [&world](const lcmlog::BusMessage& m) {
+    netrec::setpoint_t sp{};
+    if (!lcmlog::decode(m.data, sp) || !sp.active || sp.vehicle_id < 1 || sp.vehicle_id > 2) return;
+    world.apply_setpoint(sp.vehicle_id - 1, {sp.force_ned_n[0], sp.force_ned_n[1], sp.force_ned_n[2]},
+                         static_cast<double>(sp.header.t_us) * 1e-6);
+  });
+
+  RawSinks sinks;
+  sinks.can = [&files](int64_t t_us, const std::string& frame) { files.can_frame(t_us, frame); };
+  sinks.gnss = [&files](int vehicle, const std::vector<uint8_t>& bytes) { files.gnss_bytes(vehicle, bytes); };
+  std::unique_ptr<SensorPipeline> pipeline;
+  if (sc.hil.sensors == "truth") {
+    pipeline = make_truth_pipeline(sc);
+  } else {
+    std::string err;
+    pipeline = make_driver_pipeline(sc, opt.can_url, sinks, err);
+    if (!pipeline) throw ScenarioError(sc.path + ": hil.sensors = \"drivers\": " + err);
+  }
+
+  ScoreConfig score_cfg;
+  score_cfg.path = control::PathFrame(sc.controller.runway.origin_ned_m, sc.controller.runway.course_rad);
+  score_cfg.net_width_m = sc.sim.net.width_m;
+  score_cfg.net_height_m = sc.sim.net.height_m;
+  Scorer scorer(score_cfg);
+  SnapshotTaker snaps(opt.out_dir, opt.snapshots);
+
+  const int64_t period_us = node.period_us();
+  const double period_s = static_cast<double>(period_us) * 1e-6;
+  const int truth_every = std::max(1, static_cast<int>(std::lround(sc.hil.controller_rate_hz / sc.hil.truth_rate_hz)));
+  const auto duration_us = static_cast<int64_t>(std::llround(sc.meta.duration_s * 1e6));
+  std::vector<io::TimedInput> inputs;
+  std::vector<Emitted> emitted;
+  std::optional<int64_t> end_us;  // when END/STOP was reached
+  bool interrupted = false;
+  std::string stop_reason = "duration";
+  int64_t seq_truth = 0;
+  int64_t t_us = 0;
+  double next_progress_s = 5.0;
+  uint64_t k = 0;
+  for (; t_us < duration_us; ++k) {
+    if (opt.stop != nullptr && opt.stop->load()) {
+      interrupted = true;
+      stop_reason = "interrupted";
+      break;
+    }
+    auto c0 = Clock::now();
+    world.step(period_s);
+    t_us += period_us;
+    const sim::Truth& truth = world.truth();
+    t_physics += since(c0);
+
+    c0 = Clock::now();
+    emitted.clear();
+    pipeline->process(world.take_sensor_output(), truth, emitted);
+    std::stable_sort(emitted.begin(), emitted.end(), [](const Emitted& a, const Emitted& b) { return a.t_us < b.t_us; });
+    t_sensors += since(c0);
+
+    c0 = Clock::now();
+    for (const auto& e : emitted) input_bus.publish(e.channel, e.data, e.t_us);
+    if (k % static_cast<uint64_t>(truth_every) == 0) {
+      lcmlog::publish_msg(bus, io::kSimTruthChannel, truth_message(truth, t_us, seq_truth++), t_us);
+    }
+    bus.dispatch(0);
+    t_io += since(c0);
+
+    c0 = Clock::now();
+    inputs.clear();
+    source.poll(t_us, inputs);
+    for (const auto& in : inputs) node.on_input(in);
+    const auto& out = node.tick(t_us);
+    t_controller += since(c0);
+    c0 = Clock::now();
+    bus.dispatch(0);  // setpoints -> world, outputs -> recorder
+    t_io += since(c0);
+
+    scorer.observe_truth(truth);
+    scorer.observe_controller(out);
+    c0 = Clock::now();
+    snaps.observe(world, truth, out, sc);
+    t_render += since(c0);
+
+    if (!end_us && (out.state == control::SupervisorState::END || out.state == control::SupervisorState::STOP)) {
+      end_us = t_us;
+      stop_reason = control::to_string(out.state);
+    }
+    if (end_us && t_us - *end_us >= static_cast<int64_t>(std::llround(sc.meta.settle_after_end_s * 1e6))) break;
+    if (!truth.finite) {
+      stop_reason = "simulation not finite";
+      break;
+    }
+    if (opt.progress && truth.t_s >= next_progress_s) {
+      std::fprintf(stderr, "netrec-hil: t=%.1f s  %s  %.1fx real time\n", truth.t_s, control::to_string(out.state),
+                   truth.t_s / std::max(1e-9, since(wall0)));
+      next_progress_s += 5.0;
+    }
+  }
+  auto c0 = Clock::now();
+  snaps.finish(world, scorer, sc);
+  t_render += since(c0);
+  log_writer.close();
+  files.close();
+
+  const double wall_s = since(wall0);
+  const double sim_s = static_cast<double>(t_us) * 1e-6;
+  nlohmann::json j = scorer.to_json();
+  j["scenario"] = sc.meta.name;
+  j["scenario_file"] = fs::path(sc.path).filename().string();
+  j["seed"] = opt.seed;
+  j["mode"] = "lockstep";
+  j["sensors"] = pipeline->describe();
+  j["sim_time_s"] = sim_s;
+  j["stop_reason"] = stop_reason;
+  j["interrupted"] = interrupted;
+  j["controller_rate_hz"] = sc.hil.controller_rate_hz;
+  j["controller_ticks"] = node.ticks();
+  j["lcm_loss"] = {{"fraction", sc.faults.lcm_loss}, {"dropped", input_bus.dropped()}, {"passed", input_bus.passed()}};
+  const auto ps = pipeline->stats();
+  j["pipeline"] = {{"can_frames", ps.can_frames}, {"can_frames_suppressed", ps.can_frames_suppressed},
+                   {"gnss_bytes", ps.gnss_bytes}, {"gnss_fixes", ps.gnss_fixes},
+                   {"tension_samples", ps.tension_samples}, {"decode_errors", ps.decode_errors}};
+  j["lcm_log"] = "run.lcmlog";
+  j["lcm_events"] = recorder.events();
+  j["files"] = files.manifest();
+  j["snapshots"] = snaps.paths();
+  j["wall_time_s"] = wall_s;
+  j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  j["time_breakdown_s"] = {{"physics", t_physics}, {"sensors", t_sensors}, {"controller", t_controller},
+                           {"render", t_render}, {"io", t_io}};
+  files.write_summary(j);
+  return j;
+}
+
+}  // namespace netrec::runner

@@ -1,0 +1,92 @@
+// netrec-hil: runs one catch end to end (see docs/HIL.md).
+//   netrec-hil run hil/scenarios/paper-nominal.toml --out out/run1 --seed 7
+//   netrec-hil run SCENARIO --out DIR --realtime          (separate processes over LCM udpm)
+// Exit codes: 0 the run completed (caught or not; with --require-catch: caught), 1 the checked
+// thing failed (--require-catch and not caught, or the realtime processes failed), 2 usage or
+// input error (bad scenario: the message names the key).
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "netrec/runner/lockstep.h"
+#include "netrec/runner/realtime.h"
+#include "netrec/runner/scenario.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"netrec-hil: one HIL-in-software catch (simulator -> firmware -> CAN -> drivers -> controller -> simulator)"};
+  app.require_subcommand(1);
+  auto* run = app.add_subcommand("run", "run one scenario and write DIR/summary.json, run.lcmlog, can.log, gnss_*.ubx");
+  std::string scenario, out_dir, can_url, lcm_url = "udpm://239.255.76.67:7667?ttl=0", bin_dir;
+  uint64_t seed = 1;
+  bool realtime = false, no_snapshots = false, json = false, require_catch = false, quiet = false;
+  double speed = 1.0;
+  std::vector<std::string> sets;
+  run->add_option("scenario", scenario, "scenario TOML file (e.g. hil/scenarios/paper-nominal.toml)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "output directory (created)")->required();
+  run->add_option("--seed", seed, "random seed (noise, turbulence, loss); same seed -> same run in lockstep");
+  run->add_flag("--realtime", realtime, "separate real-time processes (netrec-sim, netrec-controller) over LCM");
+  run->add_option("--lcm-url", lcm_url, "LCM provider for --realtime")->capture_default_str();
+  run->add_option("--speed", speed, "--realtime: simulated seconds per wall second")->capture_default_str();
+  run->add_option("--can", can_url, "CAN transport between firmware and tension driver (default in-process; e.g. socketcan://vcan0)");
+  run->add_option("--bin-dir", bin_dir, "--realtime: directory of netrec-sim / netrec-controller (default: next to netrec-hil)");
+  run->add_option("--set", sets, "override a scenario key, TOML syntax: --set faults.lcm_loss=0.05 (repeatable)");
+  run->add_flag("--no-snapshots", no_snapshots, "do not render snapshots");
+  run->add_flag("--require-catch", require_catch, "exit 1 unless the aircraft was caught");
+  run->add_flag("--json", json, "print summary.json to stdout");
+  run->add_flag("-q,--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  nlohmann::json summary;
+  try {
+    const auto sc = netrec::runner::load_scenario(scenario, sets);
+    if (realtime) {
+      netrec::runner::RealtimeOptions ro;
+      ro.out_dir = out_dir;
+      ro.seed = seed;
+      ro.lcm_url = lcm_url;
+      ro.speed = speed;
+      ro.can_url = can_url;
+      ro.scenario_path = scenario;
+      ro.overrides = sets;
+      ro.bin_dir = bin_dir.empty() ? netrec::runner::own_bin_dir(argv[0]) : bin_dir;
+      ro.progress = !quiet;
+      ro.stop = &g_stop;
+      summary = netrec::runner::run_realtime(sc, ro);
+    } else {
+      netrec::runner::RunOptions opt;
+      opt.out_dir = out_dir;
+      opt.seed = seed;
+      opt.snapshots = !no_snapshots;
+      opt.can_url = can_url;
+      opt.progress = !quiet;
+      opt.stop = &g_stop;
+      summary = netrec::runner::run_lockstep(sc, opt);
+    }
+  } catch (const netrec::runner::ScenarioError& e) {
+    std::fprintf(stderr, "netrec-hil: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netrec-hil: %s\n", e.what());
+    return 1;
+  }
+  if (json) std::cout << summary.dump(2) << "\n";
+  if (!quiet) {
+    std::fprintf(stderr, "netrec-hil: %s, %s, sim %.2f s in %.2f s wall (%.1fx), summary in %s/summary.json\n",
+                 summary.value("caught", false) ? "CAUGHT" : "not caught", summary.value("final_supervisor_state", "?").c_str(),
+                 summary.value("sim_time_s", 0.0), summary.value("wall_time_s", 0.0), summary.value("real_time_factor", 0.0),
+                 out_dir.c_str());
+  }
+  if (summary.value("failed", false)) return 1;
+  if (require_catch && !summary.value("caught", false)) return 1;
+  return 0;
+}

@@ -1,0 +1,100 @@
+#include "netrec/runner/output_files.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace netrec::runner {
+namespace {
+const char* kVehicleFile[3] = {"gnss_fw", "gnss_mr1", "gnss_mr2"};
+}
+
+AppendFile::AppendFile(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
+}
+
+AppendFile::~AppendFile() { close(); }
+
+void AppendFile::write(const void* data, size_t n) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t r = ::write(fd_, p + done, n - done);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+    }
+    done += static_cast<size_t>(r);
+  }
+  bytes_ += n;
+}
+
+void AppendFile::close() {
+  if (fd_ >= 0) {
+    ::fdatasync(fd_);
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+std::string candump_line(int64_t t_us, const std::string& iface, const std::string& frame) {
+  char head[64];
+  const long long s = t_us / 1000000, us = t_us % 1000000;
+  std::snprintf(head, sizeof head, "(%010lld.%06lld) ", s, us);
+  return std::string(head) + iface + " " + frame + "\n";
+}
+
+OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface)
+    : dir_(dir), iface_(can_iface), gnss_ext_(gnss_format == "rtklib" ? ".pos" : ".ubx"),
+      can_((std::filesystem::path(dir) / "can.log").string()) {
+  for (int v = 0; v < 3; ++v) {
+    gnss_[static_cast<size_t>(v)] = std::make_unique<AppendFile>((std::filesystem::path(dir) / (std::string(kVehicleFile[v]) + gnss_ext_)).string());
+  }
+}
+
+void OutputFiles::can_frame(int64_t t_us, const std::string& frame) {
+  const std::string line = candump_line(t_us, iface_, frame);
+  can_.write(line.data(), line.size());
+  ++can_frames_;
+}
+
+void OutputFiles::gnss_bytes(int vehicle, const std::vector<uint8_t>& bytes) {
+  if (vehicle < 0 || vehicle > 2) return;
+  gnss_[static_cast<size_t>(vehicle)]->write(bytes.data(), bytes.size());
+}
+
+void OutputFiles::close() {
+  can_.close();
+  for (auto& g : gnss_) g->close();
+}
+
+nlohmann::json OutputFiles::manifest() const {
+  nlohmann::json g;
+  g["fw"] = std::string(kVehicleFile[0]) + gnss_ext_;
+  g["mr1"] = std::string(kVehicleFile[1]) + gnss_ext_;
+  g["mr2"] = std::string(kVehicleFile[2]) + gnss_ext_;
+  return {{"lcm_log", "run.lcmlog"}, {"candump", "can.log"}, {"gnss", g}, {"summary", "summary.json"}};
+}
+
+void OutputFiles::write_summary(const nlohmann::json& j) const {
+  write_json_file((std::filesystem::path(dir_) / "summary.json").string(), j);
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error(tmp + ": cannot create");
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error(tmp + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace netrec::runner

@@ -1,0 +1,153 @@
+#include "netrec/runner/scenario.h"
+
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "control/controller_config_toml.h"
+
+namespace netrec::runner {
+namespace {
+
+std::string where(const toml::node& n) {
+  const auto& src = n.source();
+  return src.begin.line > 0 ? "line " + std::to_string(src.begin.line) + ": " : std::string{};
+}
+
+// Reads a [table] of netrec-hil keys; every key must be known.
+class TableReader {
+ public:
+  TableReader(const std::string& file, const toml::table* t, std::string name)
+      : file_(file), t_(t), name_(std::move(name)) {}
+  template <typename T>
+  void get(const char* key, T& out) {
+    known_.insert(key);
+    if (t_ == nullptr) return;
+    const toml::node* n = t_->get(key);
+    if (n == nullptr) return;
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!n->is_string()) fail(*n, key, "expected a string");
+      out = *n->value<std::string>();
+    } else if constexpr (std::is_same_v<T, int>) {
+      if (!n->is_integer()) fail(*n, key, "expected an integer");
+      out = static_cast<int>(*n->value<int64_t>());
+    } else {
+      if (!n->is_number()) fail(*n, key, "expected a number");
+      out = *n->value<double>();
+    }
+  }
+  void finish() {
+    if (t_ == nullptr) return;
+    for (const auto& [k, v] : *t_) {
+      if (known_.count(std::string(k.str())) == 0) fail(v, std::string(k.str()), "unknown key");
+    }
+  }
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) {
+    throw ScenarioError(file_ + ": " + where(n) + name_ + "." + key + ": " + what);
+  }
+
+ private:
+  std::string file_;
+  const toml::table* t_;
+  std::string name_;
+  std::set<std::string> known_;
+};
+
+void apply_override(toml::table& root, const std::string& file, const std::string& ov) {
+  const auto eq = ov.find('=');
+  if (eq == std::string::npos || eq == 0) throw ScenarioError(file + ": override '" + ov + "': expected key=value");
+  const std::string key = ov.substr(0, eq);
+  // Parse "v = <value>" so the value has TOML syntax and type.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + ov.substr(eq + 1));
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(file + ": override '" + ov + "': " + std::string(e.description()));
+  }
+  toml::table* t = &root;
+  std::stringstream ss(key);
+  std::string part;
+  std::vector<std::string> parts;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (n == nullptr) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw ScenarioError(file + ": override '" + key + "': " + parts[i] + " is not a table");
+    t = n->as_table();
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << path << ": line " << e.source().begin.line << ": " << e.description();
+    throw ScenarioError(os.str());
+  }
+  for (const auto& ov : overrides) apply_override(root, path, ov);
+
+  static const std::set<std::string> kTables = {"scenario", "hil", "faults", "controller", "world", "multirotor",
+                                                "net", "wires", "aircraft", "hooks", "wind", "sensors"};
+  for (const auto& [k, v] : root) {
+    if (kTables.count(std::string(k.str())) == 0) {
+      throw ScenarioError(path + ": " + where(v) + std::string(k.str()) + ": unknown table");
+    }
+  }
+  Scenario s;
+  s.path = path;
+  {
+    TableReader r(path, root["scenario"].as_table(), "scenario");
+    r.get("name", s.meta.name);
+    r.get("description", s.meta.description);
+    r.get("duration_s", s.meta.duration_s);
+    r.get("settle_after_end_s", s.meta.settle_after_end_s);
+    r.finish();
+  }
+  {
+    TableReader r(path, root["hil"].as_table(), "hil");
+    r.get("controller_rate_hz", s.hil.controller_rate_hz);
+    r.get("sensors", s.hil.sensors);
+    r.get("truth_rate_hz", s.hil.truth_rate_hz);
+    r.get("gnss_format", s.hil.gnss_format);
+    r.finish();
+  }
+  {
+    TableReader r(path, root["faults"].as_table(), "faults");
+    r.get("lcm_loss", s.faults.lcm_loss);
+    r.get("tension_silent_after_s", s.faults.tension_silent_after_s);
+    r.get("tension_silent_wire", s.faults.tension_silent_wire);
+    r.get("gnss_float_after_s", s.faults.gnss_float_after_s);
+    r.finish();
+  }
+  auto bad = [&](const std::string& what) { throw ScenarioError(path + ": " + what); };
+  if (!(s.meta.duration_s > 0.0)) bad("scenario.duration_s: must be > 0");
+  if (!(s.meta.settle_after_end_s >= 0.0)) bad("scenario.settle_after_end_s: must be >= 0");
+  if (!(s.hil.controller_rate_hz > 0.0 && s.hil.controller_rate_hz <= 1000.0)) bad("hil.controller_rate_hz: must be in (0, 1000]");
+  if (!(s.hil.truth_rate_hz > 0.0)) bad("hil.truth_rate_hz: must be > 0");
+  if (s.hil.sensors != "drivers" && s.hil.sensors != "truth") bad("hil.sensors: expected \"drivers\" or \"truth\"");
+  if (s.hil.gnss_format != "ubx" && s.hil.gnss_format != "rtklib") bad("hil.gnss_format: expected \"ubx\" or \"rtklib\"");
+  if (!(s.faults.lcm_loss >= 0.0 && s.faults.lcm_loss < 1.0)) bad("faults.lcm_loss: must be in [0, 1)");
+  if (s.faults.tension_silent_wire != 0 && s.faults.tension_silent_wire != 1) bad("faults.tension_silent_wire: must be 0 or 1");
+  try {
+    s.controller = control::parse_controller_config(root);
+  } catch (const std::exception& e) {
+    throw ScenarioError(path + ": " + e.what());
+  }
+  try {
+    s.sim = sim::parse_sim_config(root);
+  } catch (const std::exception& e) {
+    throw ScenarioError(path + ": " + e.what());
+  }
+  if (s.hil.gnss_format == "rtklib") s.sim.sensors.gnss.format = sim::GnssOutputFormat::kRtklibLlh;
+  return s;
+}
+
+}  // namespace netrec::runner

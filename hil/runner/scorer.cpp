@@ -1,0 +1,123 @@
+#include "netrec/runner/scorer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace netrec::runner {
+namespace {
+Eigen::Vector3d v3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+double dist(const std::array<double, 3>& a, const std::array<double, 3>& b) { return (v3(a) - v3(b)).norm(); }
+}  // namespace
+
+void Scorer::observe_truth(const sim::Truth& t) {
+  if (!t.finite) ever_nonfinite_ = true;
+  final_catch_state_ = sim::to_string(t.state);
+  const auto& p = cfg_.path;
+  // Impact: the first hook engagement; speeds from the last truth before it (pre-impact).
+  if (!impact_t_s_ && t.first_hook_t_s >= 0.0) {
+    impact_t_s_ = t.first_hook_t_s;
+    const sim::Truth& pre = prev_ ? *prev_ : t;
+    const Eigen::Vector3d va = p.vector_to_path(v3(pre.aircraft.velocity_ned_mps));
+    const Eigen::Vector3d vn = p.vector_to_path(v3(pre.net_velocity_ned_mps));
+    const Eigen::Vector3d vf = p.vector_to_path(0.5 * (v3(pre.multirotors[0].velocity_ned_mps) + v3(pre.multirotors[1].velocity_ned_mps)));
+    impact_rel_speed_mps_ = (v3(pre.aircraft.velocity_ned_mps) - v3(pre.net_velocity_ned_mps)).norm();
+    impact_net_speed_mps_ = vn.x();
+    impact_formation_speed_mps_ = vf.x();
+    impact_aircraft_speed_mps_ = va.x();
+  }
+  // Crossing of the net plane (aircraft along-track reaches the net centroid's): offset there.
+  if (!crossing_offset_m_ && prev_) {
+    const double d_prev = p.position_to_path(v3(prev_->aircraft.position_ned_m)).x() -
+                          p.position_to_path(v3(prev_->net_centroid_ned_m)).x();
+    const Eigen::Vector3d a = p.position_to_path(v3(t.aircraft.position_ned_m));
+    const Eigen::Vector3d c = p.position_to_path(v3(t.net_centroid_ned_m));
+    const double d_now = a.x() - c.x();
+    if (d_prev < 0.0 && d_now >= 0.0) {
+      // Interpolate to the crossing instant.
+      const double f = d_prev / (d_prev - d_now);
+      const Eigen::Vector3d ap = p.position_to_path(v3(prev_->aircraft.position_ned_m));
+      const Eigen::Vector3d cp = p.position_to_path(v3(prev_->net_centroid_ned_m));
+      const Eigen::Vector3d ai = ap + f * (a - ap), ci = cp + f * (c - cp);
+      crossing_offset_m_ = std::array<double, 2>{ai.y() - ci.y(), ai.z() - ci.z()};
+      crossing_t_s_ = prev_->t_s + f * (t.t_s - prev_->t_s);
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    const auto& w = t.wires[i];
+    if (w.tension_n > peak_tension_n_[static_cast<size_t>(i)]) {
+      peak_tension_n_[static_cast<size_t>(i)] = w.tension_n;
+      peak_tension_t_s_[static_cast<size_t>(i)] = t.t_s;
+    }
+    max_abs_wire_force_n_ = std::max(max_abs_wire_force_n_, v3(w.force_ned_n).norm());
+  }
+  tension_z_.push_back({t.t_s, {t.wires[0].force_ned_n[2], t.wires[1].force_ned_n[2]}});
+  // Separations before capture (after it the aircraft hangs in the net, close by design).
+  if (!impact_t_s_) {
+    min_sep_mr_mr_m_ = std::min(min_sep_mr_mr_m_, dist(t.multirotors[0].position_ned_m, t.multirotors[1].position_ned_m));
+    for (const auto& m : t.multirotors) {
+      min_sep_mr_ac_m_ = std::min(min_sep_mr_ac_m_, dist(m.position_ned_m, t.aircraft.position_ned_m));
+    }
+  }
+  prev_ = t;
+  last_ = t;
+  have_last_ = true;
+}
+
+void Scorer::observe_controller(const control::ControllerOutputs& o) {
+  if (!first_controller_t_s_) {
+    first_controller_t_s_ = o.t_s;
+    // The state before the first step's transition (if any) is the initial one.
+    initial_state_ = o.transitions.empty() ? control::to_string(o.state) : control::to_string(o.transitions.front().from);
+  }
+  for (const auto& tr : o.transitions) transitions_.push_back(tr);
+}
+
+bool Scorer::caught() const { return have_last_ && last_.state == sim::CatchState::kCaught; }
+
+nlohmann::json Scorer::to_json() const {
+  nlohmann::json j;
+  j["caught"] = caught();
+  j["catch_state"] = final_catch_state_;
+  j["impact_t_s"] = impact_t_s_ ? nlohmann::json(*impact_t_s_) : nlohmann::json(nullptr);
+  j["impact_relative_speed_mps"] = impact_t_s_ ? nlohmann::json(impact_rel_speed_mps_) : nlohmann::json(nullptr);
+  j["net_speed_at_impact_mps"] = impact_t_s_ ? nlohmann::json(impact_net_speed_mps_) : nlohmann::json(nullptr);
+  j["formation_speed_at_impact_mps"] = impact_t_s_ ? nlohmann::json(impact_formation_speed_mps_) : nlohmann::json(nullptr);
+  j["aircraft_speed_at_impact_mps"] = impact_t_s_ ? nlohmann::json(impact_aircraft_speed_mps_) : nlohmann::json(nullptr);
+  if (crossing_offset_m_) {
+    j["miss_distance_m"] = std::hypot((*crossing_offset_m_)[0], (*crossing_offset_m_)[1]);
+    j["impact_offset_m"] = {(*crossing_offset_m_)[0], (*crossing_offset_m_)[1]};
+    j["crossing_t_s"] = *crossing_t_s_;
+    j["within_net_area"] = std::abs((*crossing_offset_m_)[0]) <= 0.5 * cfg_.net_width_m &&
+                           std::abs((*crossing_offset_m_)[1]) <= 0.5 * cfg_.net_height_m;
+  } else {
+    j["miss_distance_m"] = nullptr;
+    j["impact_offset_m"] = nullptr;
+    j["crossing_t_s"] = nullptr;
+    j["within_net_area"] = false;
+  }
+  j["peak_tension_n"] = {peak_tension_n_[0], peak_tension_n_[1]};
+  j["peak_tension_t_s"] = {peak_tension_t_s_[0], peak_tension_t_s_[1]};
+  // Steady vertical tension: mean vertical wire force over the last window (paper Fig. 10).
+  std::array<double, 2> sum{0, 0};
+  int n = 0;
+  const double t_end = tension_z_.empty() ? 0.0 : tension_z_.back().first;
+  for (auto it = tension_z_.rbegin(); it != tension_z_.rend() && it->first >= t_end - cfg_.steady_window_s; ++it) {
+    sum[0] += it->second[0];
+    sum[1] += it->second[1];
+    ++n;
+  }
+  j["steady_tension_z_n"] = {n ? sum[0] / n : 0.0, n ? sum[1] / n : 0.0};
+  j["steady_window_s"] = cfg_.steady_window_s;
+  j["min_vehicle_separation_m"] = std::min(min_sep_mr_mr_m_, min_sep_mr_ac_m_);
+  j["min_multirotor_separation_m"] = min_sep_mr_mr_m_;
+  j["min_aircraft_multirotor_distance_m"] = min_sep_mr_ac_m_;
+  j["finite"] = !ever_nonfinite_;
+  nlohmann::json states = nlohmann::json::array();
+  if (first_controller_t_s_) states.push_back({*first_controller_t_s_, initial_state_, "start"});
+  for (const auto& tr : transitions_) states.push_back({tr.t_s, control::to_string(tr.to), tr.reason});
+  j["supervisor_states"] = states;
+  j["final_supervisor_state"] = transitions_.empty() ? initial_state_ : control::to_string(transitions_.back().to);
+  return j;
+}
+
+}  // namespace netrec::runner
