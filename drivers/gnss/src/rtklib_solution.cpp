@@ -142,7 +142,7 @@ RtklibLineDecoder::Result RtklibLineDecoder::decode(std::string_view line) {
     r.error = std::move(msg);
     return r;
   };
-  if (tok.size() < 2) return fail("rtklib: " + std::to_string(tok.size()) + " column(s), expected time + 14 columns");
+  if (tok.size() < 2) return fail("rtklib: " + std::to_string(tok.size()) + " column(s), expected time + 13 columns");
   RtklibSolution& s = r.solution;
   std::string_view secs;
   if (contains(tok[0], "/")) {
@@ -172,10 +172,10 @@ RtklibLineDecoder::Result RtklibLineDecoder::decode(std::string_view line) {
   s.time_decimals = dot == std::string_view::npos ? 0 : static_cast<int>(secs.size() - dot - 1);
   s.time_system = header_.time_system;
   const std::size_t ncol = tok.size() - 2;
-  if (ncol != 14 && ncol != 23)
-    return fail("rtklib: " + std::to_string(ncol) + " columns after the time, expected 14 (or 23 with velocity)");
+  if (ncol != 13 && ncol != 22)
+    return fail("rtklib: " + std::to_string(ncol) + " columns after the time, expected 13 (or 22 with velocity)");
   static const char* kNames[] = {"p1", "p2", "p3", "Q", "ns", "sd1", "sd2", "sd3", "sd12", "sd23", "sd31", "age", "ratio"};
-  double v[23];
+  double v[22];
   for (std::size_t i = 0; i < ncol; ++i) {
     if (!parse_double(tok[2 + i], v[i]))
       return fail("rtklib: column " + std::to_string(3 + i) + " (" + (i < 13 ? kNames[i] : "velocity") + "): '" +
@@ -191,7 +191,7 @@ RtklibLineDecoder::Result RtklibLineDecoder::decode(std::string_view line) {
     if (s.sd[i] < 0) return fail("rtklib: column " + std::to_string(8 + i) + " (" + kNames[5 + i] + "): negative std dev");
   s.age_s = v[11];
   s.ratio = v[12];
-  if (ncol == 23) {
+  if (ncol == 22) {
     s.has_velocity = true;
     s.vel = {v[13], v[14], v[15]};
     for (int i = 0; i < 6; ++i) s.sd_vel[i] = v[16 + i];

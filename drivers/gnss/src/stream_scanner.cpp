@@ -136,14 +136,15 @@ GnssStreamScanner::TryResult GnssStreamScanner::try_nmea(std::size_t pos) const 
   return {Try::frame, total};
 }
 
-GnssStreamScanner::TryResult GnssStreamScanner::try_line(std::size_t pos, std::size_t max_len) const {
+GnssStreamScanner::TryResult GnssStreamScanner::try_line(std::size_t pos, std::size_t max_len, bool allow_high) const {
   const std::size_t avail = buf_.size() - pos;
   const std::uint8_t* p = buf_.data() + pos;
   const std::size_t lim = std::min(avail, max_len);
   for (std::size_t i = 0; i < lim; ++i) {
     const std::uint8_t c = p[i];
     if (c == '\n') return {Try::frame, i + 1};
-    if ((c < 0x20 && c != '\t' && c != '\r') || c > 0x7E) return {Try::not_frame, 1};
+    // Comments may carry UTF-8 / Latin-1 names (gpsd headers); RTKLIB lines are ASCII.
+    if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7F || (c > 0x7F && !allow_high)) return {Try::not_frame, 1};
   }
   if (avail >= max_len) return {Try::not_frame, 1};
   return {Try::need_more};
@@ -210,10 +211,10 @@ void GnssStreamScanner::process(bool final, std::vector<ScanEvent>& out) {
       r = try_rtcm3(pos);
       kind = FrameKind::rtcm3;
     } else if (line_start_ && cfg_.rtklib && (b == '%' || (b >= '0' && b <= '9'))) {
-      r = try_line(pos, cfg_.max_line_len);
+      r = try_line(pos, cfg_.max_line_len, false);
       kind = FrameKind::rtklib;
     } else if (line_start_ && cfg_.comments && b == '#') {
-      r = try_line(pos, cfg_.max_line_len);
+      r = try_line(pos, cfg_.max_line_len, true);
       kind = FrameKind::comment;
     } else if (b == '\r' || b == '\n') {
       line_start_ = true;

@@ -91,7 +91,7 @@ class GnssStreamScanner {
   void process(bool final, std::vector<ScanEvent>& out);
   TryResult try_ubx(std::size_t pos) const;
   TryResult try_nmea(std::size_t pos) const;
-  TryResult try_line(std::size_t pos, std::size_t max_len) const;
+  TryResult try_line(std::size_t pos, std::size_t max_len, bool allow_high) const;
   TryResult try_rtcm3(std::size_t pos) const;
   void add_skip(std::size_t pos, std::size_t n, bool counted);
   void flush_skip(std::vector<ScanEvent>& out);
