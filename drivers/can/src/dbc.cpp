@@ -125,6 +125,8 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
     std::string t = trim(line);
     if (t.empty() || t.rfind("//", 0) == 0) continue;
     const size_t start_line = line_no;
+    // A bare keyword (the NS_ block's list "CM_", "BA_DEF_", ...) is not a statement.
+    if (t.find_first_of(" \t\";") == std::string::npos) continue;
     // Multi-line statements (comments with newlines, long VAL_ lists).
     if ((t.rfind("CM_", 0) == 0 || t.rfind("VAL_", 0) == 0 || t.rfind("BA_", 0) == 0 ||
          t.rfind("VAL_TABLE_", 0) == 0) &&
