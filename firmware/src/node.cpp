@@ -2,6 +2,14 @@
 
 #include "netrec_sensor_node_dbc.h"
 
+// The firmware rules are enforced by the build, not by convention.
+#if defined(__cpp_exceptions) || defined(__GXX_RTTI)
+#error "firmware sources must be compiled with -fno-exceptions -fno-rtti"
+#endif
+#if __cplusplus != 201703L
+#error "firmware sources are C++17"
+#endif
+
 namespace netrec::fw {
 namespace {
 
