@@ -58,7 +58,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   });
 
   RawSinks sinks;
-  sinks.can = [&files](int64_t t_us, const std::string& frame) { files.can_frame(t_us, frame); };
+  sinks.can = [&files](const std::string& line) { files.can_line(line); };
   sinks.gnss = [&files](int vehicle, const std::vector<uint8_t>& bytes) { files.gnss_bytes(vehicle, bytes); };
   std::unique_ptr<SensorPipeline> pipeline;
   if (sc.hil.sensors == "truth") {

@@ -58,8 +58,7 @@ OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format,
   }
 }
 
-void OutputFiles::can_frame(int64_t t_us, const std::string& frame) {
-  const std::string line = candump_line(t_us, iface_, frame);
+void OutputFiles::can_line(const std::string& line) {
   can_.write(line.data(), line.size());
   ++can_frames_;
 }

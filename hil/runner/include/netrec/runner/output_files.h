@@ -35,8 +35,8 @@ class OutputFiles {
  public:
   // gnss_format "ubx" -> .ubx files, "rtklib" -> .pos files.
   OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface = "can0");
-  // t_us on the run's clock; frame as candump writes it ("123#DEADBEEF").
-  void can_frame(int64_t t_us, const std::string& frame);
+  // One whole candump -l line (with its newline).
+  void can_line(const std::string& line);
   void gnss_bytes(int vehicle, const std::vector<uint8_t>& bytes);
   void close();
   // {"lcm_log":..., "candump":..., "gnss": {"fw":..., "mr1":..., "mr2":...}} relative paths.

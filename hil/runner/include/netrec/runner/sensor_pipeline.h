@@ -33,8 +33,8 @@ struct Emitted {
 
 // Where raw traffic is recorded (set by the runner; any may be empty).
 struct RawSinks {
-  // CAN frame as a candump -l line body ("123#DEADBEEF") at t_us; written by the runner.
-  std::function<void(int64_t t_us, const std::string& candump_frame)> can;
+  // One CAN frame as a whole candump -l line ("(0000000001.234000) can0 123#DEADBEEF\n").
+  std::function<void(const std::string& candump_line)> can;
   // Receiver bytes of one vehicle (0 fixed-wing, 1/2 multirotors).
   std::function<void(int vehicle, const std::vector<uint8_t>& bytes)> gnss;
 };
