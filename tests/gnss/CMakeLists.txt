@@ -3,3 +3,5 @@ netrec_add_gtest(NAME test_gnss_files SOURCES test_gnss_files.cpp LIBS netrec_gn
 netrec_add_gtest(NAME test_gnss_pyref SOURCES test_pyref_agree.cpp LIBS netrec_gnss LABELS integration TIMEOUT 120)
 netrec_add_gtest(NAME test_ubx_codec SOURCES test_ubx_codec.cpp LIBS netrec_gnss LABELS unit)
 netrec_add_gtest(NAME test_stream_scanner SOURCES test_stream_scanner.cpp LIBS netrec_gnss LABELS unit)
+netrec_add_gtest(NAME test_rtklib SOURCES test_rtklib.cpp LIBS netrec_gnss LABELS unit)
+netrec_add_gtest(NAME test_nmea SOURCES test_nmea.cpp LIBS netrec_gnss LABELS unit)

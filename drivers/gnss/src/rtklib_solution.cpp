@@ -71,6 +71,11 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
   }
 }
 
+int decimals(std::string_view t) {
+  const auto d = t.find('.');
+  return d == std::string_view::npos ? 0 : static_cast<int>(t.size() - d - 1);
+}
+
 bool contains(std::string_view s, std::string_view sub) { return s.find(sub) != std::string_view::npos; }
 
 double sqr_signed(double x) { return x < 0 ? -x * x : x * x; }
@@ -200,7 +205,8 @@ RtklibLineDecoder::Result RtklibLineDecoder::decode(std::string_view line) {
     s.format = header_.format;
   } else if (std::fabs(v[0]) > 1e6 || std::fabs(v[1]) > 1e6 || std::fabs(v[2]) > 1e6) {
     s.format = RtklibPosFormat::xyz;
-  } else if (std::fabs(v[0]) <= 90 && std::fabs(v[1]) <= 360) {
+  } else if (std::fabs(v[0]) <= 90 && std::fabs(v[1]) <= 360 && decimals(tok[2]) > 4) {
+    // RTKLIB prints degrees with 9 decimals and metres (enu/xyz) with 4.
     s.format = RtklibPosFormat::llh;
   } else {
     s.format = RtklibPosFormat::enu;

@@ -15,7 +15,8 @@
 // RtklibLineDecoder is a pure per-line class: feed it one text line (no line terminator needed)
 // and it returns a solution, a header update, or an error naming the column. It remembers the
 // format learned from headers; without headers it infers llh/xyz/enu from the magnitudes
-// (|x| > 1e6 m -> xyz, |lat| <= 90 with lon in range -> llh, else enu) and the time format from
+// (|x| > 1e6 m -> xyz; |lat| <= 90, lon in range and more than 4 decimals (RTKLIB prints
+// degrees with 9, metres with 4) -> llh; else enu) and the time format from
 // the first token. DMS latitude output (degf=dms) is not supported and is reported as an error.
 #pragma once
 
