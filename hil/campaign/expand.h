@@ -1,7 +1,7 @@
 // Deterministic expansion of a CampaignSpec into scenario runs, and sharding.
 //
-// Order: families in file order; within a family the grid's cartesian product (first key varies
-// slowest), then `samples` random draws per grid point. Each run's random draws and its seed come
+// Order: families in file order; within a family the grid's cartesian product (keys in
+// alphabetical order, as TOML tables have none; the first varies slowest), then `samples` random draws per grid point. Each run's random draws and its seed come
 // from hash(campaign seed, family name, run index), so adding a family or changing one family's
 // grid never changes the scenarios of another family.
 #pragma once

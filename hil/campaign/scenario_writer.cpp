@@ -82,9 +82,29 @@ WrittenScenario write_scenario(const std::string& base_text, const std::string& 
       t = n->as_table();
       if (!t) throw SpecError(ctx + ": '" + parts[i] + "' is not a table in the base scenario");
     }
-    const toml::node* old = t->get(parts.back());
+    std::string leaf = parts.back();
+    const auto lb = leaf.find('[');
+    if (lb != std::string::npos) {
+      // Array element: "start_ned_m[1]" replaces one element of an existing array.
+      std::size_t idx = 0;
+      try {
+        if (leaf.back() != ']') throw std::invalid_argument("no ]");
+        idx = std::stoul(leaf.substr(lb + 1, leaf.size() - lb - 2));
+      } catch (const std::exception&) {
+        throw SpecError(ctx + ": bad array index in '" + leaf + "'");
+      }
+      toml::array* arr = t->get(leaf.substr(0, lb)) ? t->get(leaf.substr(0, lb))->as_array() : nullptr;
+      if (!arr) throw SpecError(ctx + ": base scenario has no array '" + leaf.substr(0, lb) + "'");
+      if (idx >= arr->size()) throw SpecError(ctx + ": index " + std::to_string(idx) + " beyond the array's " + std::to_string(arr->size()) + " elements");
+      toml::table tmp;
+      const toml::node* old = arr->get(idx);
+      set_value(tmp, "v", value, old, ctx);
+      arr->replace(arr->cbegin() + static_cast<std::ptrdiff_t>(idx), *tmp.get("v"));
+      continue;
+    }
+    const toml::node* old = t->get(leaf);
     if (!old) created = true;
-    set_value(*t, parts.back(), value, old, ctx);
+    set_value(*t, leaf, value, old, ctx);
     if (created) out.created_keys.push_back(key);
   }
   std::ostringstream os;

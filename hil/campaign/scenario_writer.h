@@ -2,7 +2,8 @@
 // Pure: text in, text out. Type rules: a float key accepts an integer (written as float); an
 // integer key accepts a float only when it is integral; other type changes are errors naming
 // the key. Keys absent from the base are created (reported in `created_keys`, since the runner
-// may reject unknown keys).
+// may reject unknown keys). `key[i]` replaces element i of an existing array, e.g.
+// "aircraft.start_ned_m[1]" (the cross-track start offset for course 0).
 #pragma once
 
 #include <string>

@@ -1,0 +1,16 @@
+# Campaign logic (expansion, sharding, merge, criteria, JUnit, baseline, scenario writer): unit.
+# The netrec-campaign binary end to end against a fake runner (fake_netrec_hil.py; processes,
+# Python, plots, a few seconds): integration.
+netrec_add_gtest(NAME test_campaign SOURCES test_campaign.cpp LIBS netrec_campaign LABELS unit)
+netrec_add_gtest(NAME test_campaign_cli SOURCES test_campaign_cli.cpp LIBS netrec_campaign LABELS integration TIMEOUT 240
+  ENV "NETREC_LCM_PYTHON=${NETREC_LCM_PYTHON_DIR}")
+add_dependencies(test_campaign_cli netrec-campaign netrec_lcmtypes_gen)
+
+# The real thing: smoke campaign through the HIL engineer's netrec-hil (a whole catch per scenario).
+if(TARGET netrec-hil)
+  add_test(NAME campaign_smoke
+    COMMAND netrec-campaign run ${CMAKE_SOURCE_DIR}/hil/campaigns/smoke.toml --out ${CMAKE_BINARY_DIR}/campaign-smoke
+            -j 2 --force --runner $<TARGET_FILE:netrec-hil>)
+  set_tests_properties(campaign_smoke PROPERTIES LABELS hil TIMEOUT 600
+    ENVIRONMENT "NETREC_LCM_PYTHON=${NETREC_LCM_PYTHON_DIR};NETREC_PYTHON=${NETREC_PYTHON}")
+endif()

@@ -1,0 +1,200 @@
+// netrec-campaign end to end with a fake runner (tests/campaign/fake_netrec_hil.py, whose
+// outcomes are known functions of the parameters): run, resume, shards + merge, baseline,
+// timeouts, plots, exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSrc = NETREC_SOURCE_DIR;
+const std::string kCampaign = kSrc + "/tests/campaign/data/campaign.toml";
+const std::string kFake = kSrc + "/tests/campaign/fake_netrec_hil.py";
+
+std::string bin() {
+  const char* b = std::getenv("NETREC_BIN");
+  return std::string(b ? b : NETREC_BINARY_DIR "/bin") + "/netrec-campaign";
+}
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result sh(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + bin() + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+nlohmann::json load(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+int lines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) ++n;
+  return n;
+}
+
+std::map<std::string, std::string> statuses(const nlohmann::json& r) {
+  std::map<std::string, std::string> m;
+  for (const auto& x : r["runs"]) m[x["id"]] = x["status"];
+  return m;
+}
+
+class CampaignCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("netrec_campaign_cli_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    calls_ = dir_ / "calls.txt";
+    env_ = "FAKE_HIL_CALLS=" + calls_.string() + " NETREC_PLOT_RUN=";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string run_args(const fs::path& out, const std::string& extra = "") {
+    return "run " + kCampaign + " --out " + out.string() + " -j 2 --runner " + kFake + " " + extra;
+  }
+  fs::path dir_, calls_;
+  std::string env_;
+};
+
+// The outcomes the fake runner's rules give (see fake_netrec_hil.py and data/campaign.toml):
+// grid (offset slowest: -2, 0, 1; wind fastest: 0, 4, 8): caught iff |offset| < 1.5 and
+// wind < 7 -> 4 of 9 pass; random: 4 pass; abort: 1 pass.
+const std::map<std::string, std::string> kExpected = {
+    {"grid-0000", "fail"}, {"grid-0001", "fail"}, {"grid-0002", "fail"}, {"grid-0003", "pass"}, {"grid-0004", "pass"},
+    {"grid-0005", "fail"}, {"grid-0006", "pass"}, {"grid-0007", "pass"}, {"grid-0008", "fail"}, {"random-0000", "pass"},
+    {"random-0001", "pass"}, {"random-0002", "pass"}, {"random-0003", "pass"}, {"abort-0000", "pass"}};
+
+}  // namespace
+
+TEST_F(CampaignCli, RunJudgesWritesOutputsAndResumes) {
+  const fs::path out = dir_ / "out";
+  const Result r = sh("--json " + run_args(out, "--no-plots"), env_);
+  EXPECT_EQ(r.code, 1) << "some scenarios fail by design";
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["runs"], 14);
+  EXPECT_EQ(summary["pass"], 9);
+  const auto res = load(out / "results.json");
+  EXPECT_EQ(statuses(res), kExpected);
+  EXPECT_EQ(lines(calls_), 14);
+  // Failure reasons are the criteria's.
+  for (const auto& x : res["runs"]) {
+    if (x["id"] == "grid-0000") {  // offset -2, wind 0: missed
+      EXPECT_EQ(x["failures"][0], "caught: expected true, got false");
+    }
+    if (x["id"] == "grid-0002") {  // offset -2, wind 8: missed, peak tension 180 N > 150 N
+      EXPECT_EQ(x["failures"].size(), 2u) << x["failures"].dump();
+    }
+    if (x["id"] == "grid-0005") {  // offset 0, wind 8: missed, peak tension 140 N ok
+      EXPECT_EQ(x["failures"].size(), 1u) << x["failures"].dump();
+    }
+  }
+  // Scenario file = base + overrides.
+  std::ifstream sc(out / "scenarios" / "grid-0005.toml");
+  std::stringstream ss;
+  ss << sc.rdbuf();
+  EXPECT_NE(ss.str().find("speed_mps = 8.0"), std::string::npos) << ss.str();
+  EXPECT_NE(ss.str().find("start_ned_m = [ -260.0, 0.0, -17.39"), std::string::npos) << ss.str();
+  EXPECT_TRUE(fs::exists(out / "junit.xml"));
+  std::ifstream html(out / "report.html");
+  std::stringstream hs;
+  hs << html.rdbuf();
+  EXPECT_NE(hs.str().find("64.3 % passed"), std::string::npos);
+  EXPECT_NE(hs.str().find("<svg"), std::string::npos);
+
+  // Resume: nothing reruns; a deleted summary reruns exactly that scenario.
+  EXPECT_EQ(sh(run_args(out, "--no-plots"), env_).code, 1);
+  EXPECT_EQ(lines(calls_), 14);
+  EXPECT_TRUE(load(out / "results.json")["runs"][0]["resumed"].get<bool>());
+  EXPECT_EQ(statuses(load(out / "results.json")), kExpected);
+  fs::remove(out / "runs" / "random-0002" / "summary.json");
+  EXPECT_EQ(sh(run_args(out, "--no-plots"), env_).code, 1);
+  EXPECT_EQ(lines(calls_), 15);
+  // --force reruns all.
+  EXPECT_EQ(sh(run_args(out, "--no-plots --force"), env_).code, 1);
+  EXPECT_EQ(lines(calls_), 29);
+
+  // Baseline against itself: nothing regressed.
+  const Result b = sh("--json " + run_args(dir_ / "again", "--no-plots --baseline " + (out / "results.json").string()), env_);
+  const auto bj = nlohmann::json::parse(b.out);
+  EXPECT_TRUE(bj["baseline"]["regressed"].empty());
+  EXPECT_DOUBLE_EQ(bj["baseline"]["pass_rate_before"].get<double>(), 9.0 / 14.0);
+}
+
+TEST_F(CampaignCli, ShardsMergeToTheFullCampaign) {
+  for (int i = 1; i <= 3; ++i) {
+    sh(run_args(dir_ / ("s" + std::to_string(i)), "--no-plots --shard " + std::to_string(i) + "/3"), env_);
+  }
+  EXPECT_EQ(lines(calls_), 14);
+  const Result m = sh("--json merge " + (dir_ / "s1/results.json").string() + " " + (dir_ / "s2/results.json").string() + " " +
+                      (dir_ / "s3/results.json").string() + " --out " + (dir_ / "merged").string());
+  EXPECT_EQ(m.code, 1);
+  const auto res = load(dir_ / "merged" / "results.json");
+  EXPECT_EQ(statuses(res), kExpected);
+  // Run dirs point back into the shard folders.
+  for (const auto& x : res["runs"]) {
+    EXPECT_TRUE(fs::exists(dir_ / "merged" / x["run_dir"].get<std::string>() / "summary.json")) << x["run_dir"];
+  }
+  EXPECT_EQ(sh("merge " + (dir_ / "nope.json").string() + " --out " + (dir_ / "m2").string()).code, 2);
+}
+
+TEST_F(CampaignCli, TimeoutsCrashesAndBadInputAreErrors) {
+  const fs::path c = dir_ / "c.toml";
+  std::ofstream(dir_ / "base.toml") << "[fake]\nsleep_s = 0.0\nexit_code = 0\nno_summary = false\n";
+  std::ofstream(c) << "[campaign]\nname = 'x'\nbase_scenario = 'base.toml'\ntimeout_s = 1.5\n"
+                      "[[family]]\nname = 'slow'\n[family.set]\n'fake.sleep_s' = 30.0\n"
+                      "[[family]]\nname = 'crash'\n[family.set]\n'fake.exit_code' = 3\n"
+                      "[[family]]\nname = 'silent'\n[family.set]\n'fake.no_summary' = true\n";
+  const Result r = sh("--json run " + c.string() + " --out " + (dir_ / "o").string() + " -j 3 --no-plots --runner " + kFake, env_);
+  EXPECT_EQ(r.code, 1);
+  const auto res = load(dir_ / "o" / "results.json");
+  ASSERT_EQ(res["runs"].size(), 3u);
+  for (const auto& x : res["runs"]) EXPECT_EQ(x["status"], "error") << x.dump();
+  EXPECT_NE(res["runs"][0]["failures"][0].get<std::string>().find("timeout"), std::string::npos);
+  EXPECT_NE(res["runs"][1]["failures"][0].get<std::string>().find("exit code 3"), std::string::npos);
+  EXPECT_NE(res["runs"][2]["failures"][0].get<std::string>().find("no summary.json"), std::string::npos);
+  // Bad campaign file / options: exit 2.
+  std::ofstream(dir_ / "bad.toml") << "[campaign]\nname = 'x'\n";
+  EXPECT_EQ(sh("run " + (dir_ / "bad.toml").string() + " --out " + (dir_ / "b").string()).code, 2);
+  EXPECT_EQ(sh("run " + kCampaign + " --out " + (dir_ / "b").string() + " --shard 4/3").code, 2);
+  EXPECT_EQ(sh("frobnicate").code, 2);
+  EXPECT_EQ(sh("--help").code, 0);
+}
+
+TEST_F(CampaignCli, WorstCasesGetPlotsFromTheRunLogs) {
+  const char* lcm_py = std::getenv("NETREC_LCM_PYTHON");
+  const char* py = std::getenv("NETREC_PYTHON");
+  if (!lcm_py || !fs::exists(lcm_py) || !py || !fs::exists(py)) GTEST_SKIP() << "no NETREC_LCM_PYTHON / NETREC_PYTHON";
+  const fs::path out = dir_ / "plots";
+  const std::string env = "FAKE_HIL_CALLS=" + calls_.string() + " NETREC_PLOT_RUN=" + kSrc + "/scripts/plot-run";
+  sh(run_args(out, ""), env);
+  const auto res = load(out / "results.json");
+  int with_plots = 0;
+  for (const auto& x : res["runs"]) {
+    if (x["plots"].empty()) continue;
+    ++with_plots;
+    EXPECT_EQ(x["plots"].size(), 4u) << x["id"];
+    for (const auto& p : x["plots"]) EXPECT_TRUE(fs::exists(out / x["run_dir"].get<std::string>() / p.get<std::string>()));
+    EXPECT_EQ(x["status"], "fail") << "worst cases are the failed ones first";
+  }
+  EXPECT_EQ(with_plots, 3) << "report.worst = 3";
+}
