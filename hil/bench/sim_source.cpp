@@ -1,0 +1,212 @@
+#include "sim_source.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <deque>
+
+#include "netrec/can/open.h"
+#include "netrec/fw/decimator.h"
+#include "netrec/fw/host_node.h"
+#include "netrec/fw/mts360.h"
+#include "netrec_sensor_node_dbc.h"
+
+namespace netrec::bench {
+
+double node_filter_noise_gain() {
+  double sum = 0, sum2 = 0;
+  for (int32_t c : fw::Decimator::kCoeff) {
+    sum += c;
+    sum2 += static_cast<double>(c) * c;
+  }
+  return std::sqrt(sum2) / sum;
+}
+
+namespace {
+
+class SimSource final : public can::Transport {
+ public:
+  explicit SimSource(const SimSourceOptions& o)
+      : cfg_(make_config(o)),
+        node_(cfg_, o.start_us),
+        gen_(o.script, 1.0 / cfg_.adc_rate_sps, node_filter_noise_gain()),
+        start_us_(o.start_us),
+        period_us_(1000000u / cfg_.adc_rate_sps) {}
+
+  can::Status send(const can::TimedFrame& f) override {
+    fw::CanFrame c;
+    c.id = f.frame.id;
+    c.extended = f.frame.extended;
+    c.dlc = std::min<uint8_t>(f.frame.len, 8);
+    std::copy_n(f.frame.data.begin(), c.dlc, c.data);
+    node_.receive_can(c, node_.now_us());
+    ++counters_.sent;
+    return can::Status::Ok();
+  }
+
+  can::Status receive(can::TimedFrame& out, int /*timeout_ms*/) override {
+    while (queue_.empty()) {
+      if (gen_.done()) return can::Status::Error(can::Status::Code::kEndOfStream, describe() + ": end of script");
+      step();
+    }
+    out = std::move(queue_.front());
+    queue_.pop_front();
+    ++counters_.received;
+    return can::Status::Ok();
+  }
+
+  std::string describe() const override { return "sim:"; }
+  Counters counters() const override { return counters_; }
+
+ private:
+  static fw::NodeConfig make_config(const SimSourceOptions& o) {
+    fw::NodeConfig c;
+    c.node_id = o.node_id;
+    return c;
+  }
+
+  void apply_fault(int enc, EncoderFault f, double angle_deg) {
+    node_.set_encoder_disconnected(enc, f == EncoderFault::kNoResponse);
+    switch (f) {
+      case EncoderFault::kNone:
+      case EncoderFault::kNoResponse:
+        node_.set_encoder_angle_deg(enc, angle_deg);
+        break;
+      case EncoderFault::kError:
+        node_.set_encoder_word(enc, fw::mts360::kMarkerError | fw::mts360::kErrFieldTooWeak);
+        break;
+      case EncoderFault::kComplement: {
+        const auto steps = static_cast<uint16_t>(std::lround(angle_deg / 360.0 * fw::mts360::kSteps) % 16384);
+        const uint16_t w = static_cast<uint16_t>(steps << 2 | fw::mts360::kMarkerValid);
+        node_.set_encoder_response(enc, {static_cast<uint8_t>(w >> 8), static_cast<uint8_t>(w),
+                                         static_cast<uint8_t>(w >> 8), static_cast<uint8_t>(w)});
+        break;
+      }
+    }
+  }
+
+  void step() {
+    const uint64_t t_us = start_us_ + sample_ * period_us_;
+    const StimulusSample s = gen_.next();
+    ++sample_;
+    if (s.step_started) {
+      const StimulusStep* st = gen_.current_step();
+      if (st) lose_tension_ += st->lose_tension_frames;
+    }
+    node_.set_bridge_mv_per_v(s.mv_per_v);
+    apply_fault(0, s.encoder1_fault, s.angle1_deg);
+    apply_fault(1, s.encoder2_fault, s.angle2_deg);
+    node_.advance_to(t_us);
+    for (const fw::TimedCanFrame& f : node_.take_frames()) {
+      if (lose_tension_ > 0 && (f.frame.id & ~fw::dbc::kNodeIdMask) == fw::dbc::TensionSample::kBaseId) {
+        --lose_tension_;  // lost in transit: the receiver sees a sequence gap
+        continue;
+      }
+      can::TimedFrame tf;
+      tf.frame.id = f.frame.id;
+      tf.frame.extended = f.frame.extended;
+      tf.frame.len = f.frame.dlc;
+      std::copy_n(f.frame.data, std::min<uint8_t>(f.frame.dlc, 8), tf.frame.data.begin());
+      tf.t_us = static_cast<int64_t>(f.t_us);
+      tf.iface = "sim0";
+      queue_.push_back(std::move(tf));
+    }
+  }
+
+  fw::NodeConfig cfg_;
+  fw::HostNode node_;
+  StimulusGenerator gen_;
+  uint64_t start_us_;
+  uint64_t period_us_;
+  uint64_t sample_ = 0;
+  uint64_t lose_tension_ = 0;
+  std::deque<can::TimedFrame> queue_;
+  Counters counters_;
+};
+
+bool parse_double(std::string_view s, double& out) {
+  const char* b = s.data();
+  const char* e = b + s.size();
+  auto r = std::from_chars(b, e, out);
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+}
+
+}  // namespace
+
+std::unique_ptr<can::Transport> make_sim_source(const SimSourceOptions& options) {
+  return std::make_unique<SimSource>(options);
+}
+
+std::optional<SimSourceOptions> parse_sim_url(std::string_view url, std::string& error) {
+  const std::string u(url);
+  if (url.substr(0, 4) != "sim:") {
+    error = u + ": not a sim: url";
+    return std::nullopt;
+  }
+  std::string_view rest = url.substr(4);
+  std::string_view query;
+  if (auto q = rest.find('?'); q != std::string_view::npos) {
+    query = rest.substr(q + 1);
+    rest = rest.substr(0, q);
+  }
+  SimSourceOptions o;
+  if (rest.empty()) {
+    o.script = default_stimulus();
+  } else {
+    auto s = parse_stimulus_file(std::string(rest), error);
+    if (!s) return std::nullopt;
+    o.script = std::move(*s);
+  }
+  SensorTruth& t = o.script.truth;
+  while (!query.empty()) {
+    const size_t amp = query.find('&');
+    std::string_view kv = query.substr(0, amp);
+    query = amp == std::string_view::npos ? std::string_view{} : query.substr(amp + 1);
+    if (kv.empty()) continue;
+    const size_t eq = kv.find('=');
+    if (eq == std::string_view::npos) {
+      error = u + ": option '" + std::string(kv) + "' has no value (key=value)";
+      return std::nullopt;
+    }
+    const std::string key(kv.substr(0, eq));
+    double v = 0;
+    if (!parse_double(kv.substr(eq + 1), v)) {
+      error = u + ": option " + key + " = '" + std::string(kv.substr(eq + 1)) + "' is not a number";
+      return std::nullopt;
+    }
+    if (key == "capacity_n") t.capacity_n = v;
+    else if (key == "gain_n_per_mv_per_v") t.gain_n_per_mv_per_v = v;
+    else if (key == "offset_mv_per_v") t.offset_mv_per_v = v;
+    else if (key == "nonlinearity_pct_fs") t.nonlinearity_pct_fs = v;
+    else if (key == "hysteresis_pct_fs") t.hysteresis_pct_fs = v;
+    else if (key == "noise_n") t.noise_n = v;
+    else if (key == "drift_n_per_h") t.drift_n_per_h = v;
+    else if (key == "gravity_mps2") t.gravity_mps2 = v;
+    else if (key == "seed") t.seed = static_cast<uint64_t>(v);
+    else if (key == "ringing_hz") t.ringing_hz = v;
+    else if (key == "damping_ratio") t.damping_ratio = v;
+    else if (key == "node" && v >= 1 && v <= 15) o.node_id = static_cast<uint8_t>(v);
+    else if (key == "start_us" && v >= 0) o.start_us = static_cast<uint64_t>(v);
+    else {
+      error = u + ": unknown or out-of-range option " + key;
+      return std::nullopt;
+    }
+  }
+  if (t.gain_n_per_mv_per_v <= 0 || t.capacity_n <= 0 || t.noise_n < 0 || t.damping_ratio <= 0 ||
+      t.damping_ratio >= 1 || t.ringing_hz <= 0) {
+    error = u + ": truth out of range (gain, capacity > 0; noise >= 0; 0 < damping < 1; ringing > 0)";
+    return std::nullopt;
+  }
+  return o;
+}
+
+std::unique_ptr<can::Transport> open_bench_source(std::string_view url, std::string& error) {
+  if (url.substr(0, 4) == "sim:") {
+    auto o = parse_sim_url(url, error);
+    if (!o) return nullptr;
+    return make_sim_source(*o);
+  }
+  return can::open_transport(url, error);
+}
+
+}  // namespace netrec::bench
