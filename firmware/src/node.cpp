@@ -128,8 +128,9 @@ void SensorNode::on_adc_sample(Hal& hal, int32_t code, bool saturated, uint64_t 
   // Stamp the window centre: the linear-phase filter delays its output by kGroupDelay inputs.
   const uint64_t period_us = 1000000u / config_.adc_rate_sps;
   const uint64_t delay_us = static_cast<uint64_t>(Decimator::kGroupDelay) * period_us;
-  const uint64_t t_sample = t_us > delay_us ? t_us - delay_us : 0;
-  m.sample_time = static_cast<uint32_t>(t_sample & 0xFFFFFFu);
+  // Modulo 2^24 (receivers unwrap it), so the first samples after boot wrap below zero
+  // instead of being clamped (a clamped stamp would corrupt a receiver's clock-offset estimate).
+  m.sample_time = static_cast<uint32_t>((t_us - delay_us) & 0xFFFFFFu);
   send(hal, make(m, config_.node_id));
   ++counters_.tension_frames;
 }

@@ -85,7 +85,7 @@ TEST(SensorNode, RatesSequencesAndTimestampsOverTwoSeconds) {
     const auto& [t, m] = s.tension[i];
     EXPECT_EQ(t, 1000u * (i + 1));
     EXPECT_EQ(m.seq, static_cast<uint8_t>(i)) << "sequence gap at " << i;
-    EXPECT_EQ(m.sample_time, t >= 1500 ? t - 1500 : 0);  // window centre: 3 inputs of 500 us earlier (never before boot)
+    EXPECT_EQ(m.sample_time, (t - 1500) & 0xFFFFFF);  // window centre: 3 inputs of 500 us earlier, mod 2^24
     EXPECT_EQ(m.filter_settling, i < 3);
     if (i >= 3) {
       EXPECT_EQ(m.bridge_code, 1234567);

@@ -19,7 +19,7 @@ TensionFrontend::TensionFrontend(FrontendConfig config) : cfg_(std::move(config)
 int64_t TensionFrontend::to_receiver_time(uint64_t node_t_us, int64_t rx_t_us) {
   // Offset = min over frames of (rx - node): the frame with the least latency. Let it grow by
   // the allowed drift so a slowly drifting node clock is followed, never run away from.
-  const int64_t cand = rx_t_us - static_cast<int64_t>(node_t_us);
+  const int64_t cand = rx_t_us - (static_cast<int64_t>(node_t_us) + cfg_.node_tx_delay_us);
   if (!have_offset_) {
     offset_us_ = cand;
     offset_rx_us_ = rx_t_us;

@@ -9,7 +9,9 @@
 //
 // Time: every time here is the receiver's clock (TimedFrame::t_us). The node's own clock
 // (SampleTime fields) is unwrapped and mapped onto the receiver clock by a minimum-latency
-// offset, so sample times keep the node's spacing (and its filter group-delay correction).
+// offset: t = node_time + min over frames of (rx - (node_time + node_tx_delay_us)). Sample times
+// keep the node's spacing and its filter group-delay correction; the residual error is the
+// smallest bus + driver latency seen (~100-300 us on a 1 Mbit/s bus).
 // Not thread-safe.
 #pragma once
 
@@ -43,6 +45,10 @@ struct FrontendConfig {
   int64_t tension_stale_us = 20000;   // 20 frames at 1 kHz
   int64_t angles_stale_us = 40000;    // 10 frames at 250 Hz
   int64_t attitude_stale_us = 200000;
+  // Node sample instant -> its CAN transmission: the firmware stamps the filter window centre
+  // and sends when the window is complete, Decimator::kGroupDelay inputs later (3 x 500 us at
+  // 2000 SPS). The clock-offset estimate removes it so sample times are not arrival times.
+  int64_t node_tx_delay_us = 1500;
   // Assumed clock drift between node and receiver when tracking the time offset.
   double clock_drift_ppm = 200.0;
 };
