@@ -210,7 +210,12 @@ ControllerOutputs RecoveryController::step(const ControllerInputs& in) {
   if (auto tr = s.supervisor.update(obs)) {
     out.transitions.push_back(*tr);
     if (!(tr->from == SupervisorState::APPROACH && tr->to == SupervisorState::START)) s.pid.reset();
-    if (tr->to == SupervisorState::START) s.start_t_s = t;
+    if (tr->to == SupervisorState::START) {
+      // The aircraft crossed r0 between the previous step and this one: start the profile at
+      // the interpolated crossing time, so the step period does not delay the net.
+      const double late_s = aircraft_v_p.x() > 0.0 ? (aircraft_p.x() - s.r0_m) / aircraft_v_p.x() : 0.0;
+      s.start_t_s = t - std::clamp(late_s, 0.0, dt);
+    }
     if (tr->to == SupervisorState::CATCH || tr->to == SupervisorState::ABORT) {
       const double v0 = s.along_cmd_mps;
       const double T = std::max(kMinBrakeDuration_s, kQuinticPeakFactor * std::abs(v0) / sc.brake_decel_mps2);
@@ -229,21 +234,25 @@ ControllerOutputs RecoveryController::step(const ControllerInputs& in) {
   };
   const Eigen::Vector2d centroid_x = PathFrame::cross_track(centroid_p);
   double along_v = 0.0, along_a = 0.0;
+  double along_ref = centroid_p.x();
   Eigen::Vector2d cross_v = Eigen::Vector2d::Zero();
   switch (state) {
     case SupervisorState::INIT:
     case SupervisorState::STOP:
       break;
     case SupervisorState::STANDBY:
+      along_ref = s.hold_m;
       along_v = hold_along(s.hold_m);
       cross_v = s.pid.update(Eigen::Vector2d::Zero() - centroid_x, dt);
       break;
     case SupervisorState::APPROACH:
+      along_ref = s.hold_m;
       along_v = hold_along(s.hold_m);
       cross_v = s.pid.update(PathFrame::cross_track(aircraft_p) - centroid_x, dt);
       break;
     case SupervisorState::START: {
       const ProfileState q = s.catch_profile.evaluate(t - s.start_t_s);
+      along_ref = q.p_m;
       along_v = q.v_mps + c.profile.position_gain_per_s * (q.p_m - centroid_p.x());
       along_a = q.a_mps2;
       cross_v = s.pid.update(PathFrame::cross_track(aircraft_p) - centroid_x, dt);
@@ -254,6 +263,7 @@ ControllerOutputs RecoveryController::step(const ControllerInputs& in) {
     case SupervisorState::END: {
       const double tau = t - s.brake_t_s;
       const ProfileState q = s.brake_profile.evaluate(tau);
+      along_ref = q.p_m;
       const bool braking = tau < s.brake_profile.duration_s() && state != SupervisorState::END;
       along_v = braking ? q.v_mps + c.profile.position_gain_per_s * (q.p_m - centroid_p.x()) : hold_along(q.p_m);
       along_a = braking ? q.a_mps2 : 0.0;
@@ -264,6 +274,8 @@ ControllerOutputs RecoveryController::step(const ControllerInputs& in) {
   s.along_cmd_mps = along_v;
   const Eigen::Vector3d v_p(along_v, cross_v.x(), cross_v.y());
   out.velocity_path_mps = v_p;
+  out.along_reference_m = along_ref;
+  out.along_reference_accel_mps2 = along_a;
 
   // --- formation (eq. 8-10) ---------------------------------------------------------------------
   FormationInput fi;

@@ -67,6 +67,10 @@ struct ControllerOutputs {
   Eigen::Vector3d aircraft_path_m = Eigen::Vector3d::Zero();  // aircraft in {p}
   Eigen::Vector3d centroid_path_m = Eigen::Vector3d::Zero();  // p-bar (centroid + net offset) in {p}
   Eigen::Vector3d velocity_path_mps = Eigen::Vector3d::Zero(); // v_d^p before eq. 3
+  // Along-track position reference in {p}: hold point (STANDBY/APPROACH), profile p(t - t0)
+  // (START), braking profile (CATCH/ABORT/END); the centroid's own position otherwise.
+  double along_reference_m = 0.0;
+  double along_reference_accel_mps2 = 0.0;   // its acceleration (v_d' along track)
   std::vector<Transition> transitions;       // transitions made in this step (0 or 1)
   std::vector<std::string> rejected_inputs;  // "multirotor[1].velocity_ned_mps: not finite", ...
   std::vector<std::string> warnings;         // e.g. "wire[0] invalid: feed-forward dropped"
