@@ -5,3 +5,4 @@ netrec_add_gtest(NAME test_ubx_codec SOURCES test_ubx_codec.cpp LIBS netrec_gnss
 netrec_add_gtest(NAME test_stream_scanner SOURCES test_stream_scanner.cpp LIBS netrec_gnss LABELS unit)
 netrec_add_gtest(NAME test_rtklib SOURCES test_rtklib.cpp LIBS netrec_gnss LABELS unit)
 netrec_add_gtest(NAME test_nmea SOURCES test_nmea.cpp LIBS netrec_gnss LABELS unit)
+netrec_add_gtest(NAME test_position_source SOURCES test_position_source.cpp LIBS netrec_gnss LABELS unit)
