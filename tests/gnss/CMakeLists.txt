@@ -6,3 +6,5 @@ netrec_add_gtest(NAME test_stream_scanner SOURCES test_stream_scanner.cpp LIBS n
 netrec_add_gtest(NAME test_rtklib SOURCES test_rtklib.cpp LIBS netrec_gnss LABELS unit)
 netrec_add_gtest(NAME test_nmea SOURCES test_nmea.cpp LIBS netrec_gnss LABELS unit)
 netrec_add_gtest(NAME test_position_source SOURCES test_position_source.cpp LIBS netrec_gnss LABELS unit)
+netrec_add_gtest(NAME test_rtklib_tools SOURCES test_rtklib_tools.cpp LIBS netrec_gnss netrec_bytestream Threads::Threads
+                 LABELS integration TIMEOUT 120)
