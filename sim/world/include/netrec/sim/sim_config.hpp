@@ -66,10 +66,12 @@ struct NetConfig {
   double anchor_hardness = 0.7;               // kAHR (hook anchors)
   double friction = 0.5;                      // kDF
   double damping = 0.0;                       // kDP: damps ABSOLUTE velocity -> keep 0
-  int position_iterations = 4;                // piterations
+  int position_iterations = 2;                // piterations (2: net stretch < 2 % at 1 kHz, 80x RT)
   double collision_margin_m = 0.03;
   // Aerodynamics of the mesh: drag on the normal relative air speed of each triangle.
-  double drag_coefficient = 0.04;             // per net area (solidity ~3 % x Cd 1.2)
+  // Paper: no net aerodynamics. A real 12 cm PE net is ~0.03-0.04 (solidity ~3 % x Cd 1.2) and
+  // then trails ~70 deg at 7 m/s; the default keeps a light drag so the net still hangs ~30 deg.
+  double drag_coefficient = 0.01;             // per net area
   double linear_damping_nspm2 = 0.02;         // N s/m per m^2, small viscous air damping
 };
 
@@ -85,7 +87,8 @@ struct AircraftConfig {
   double mass_kg = 3.0;                       // paper §V / Skywalker X8 airframe
   Vec3 inertia_kgm2{0.18, 0.15, 0.32};
   double speed_mps = 15.0;                    // paper §V
-  Vec3 start_ned_m{-140.0, 0.0, -17.4};       // on the runway, at net-centre height
+  Vec3 start_ned_m{-180.0, 0.0, -17.4};       // on the runway at net-centre height; reaches
+                                              // x = 0 (the catch point) at t = 12 s
   double course_deg = 0.0;
   double span_m = 2.12;
   double root_chord_m = 0.70;
@@ -103,11 +106,12 @@ struct AircraftConfig {
 
 struct HookConfig {
   // Hook points in the aircraft body frame (x fwd, y right, z down), ahead of nose / leading edges.
-  std::vector<Vec3> points_body_m{{0.38, 0.0, 0.0},  {0.22, 0.30, 0.0},  {0.22, -0.30, 0.0},
-                                  {0.05, 0.60, 0.0}, {0.05, -0.60, 0.0}, {-0.12, 0.90, 0.0},
-                                  {-0.12, -0.90, 0.0}};
+  std::vector<Vec3> points_body_m{{0.38, 0.0, 0.0},  {0.21, 0.30, 0.0},  {0.21, -0.30, 0.0},
+                                  {0.04, 0.60, 0.0}, {0.04, -0.60, 0.0}, {-0.14, 0.90, 0.0},
+                                  {-0.14, -0.90, 0.0}};  // ~3 cm ahead of the hull edge
   double engage_distance_m = 0.05;            // hook within this of a net triangle -> engages
   double break_force_n = 0.0;                 // estimated anchor load that tears a hook out; 0 = never
+  double engage_window_s = 1.0;               // hooks engage only this long after the first one
 };
 
 struct WindConfig {

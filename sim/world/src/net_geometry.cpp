@@ -1,0 +1,101 @@
+#include "net_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bullet_util.hpp"
+
+namespace netrec::sim::detail {
+
+NetGeometry make_grid_geometry(int nx, int ny) {
+  NetGeometry g;
+  auto id = [nx](int ix, int iy) { return static_cast<std::uint32_t>(ix + iy * nx); };
+  for (int iy = 0; iy < ny; ++iy)
+    for (int ix = 0; ix < nx; ++ix) {
+      if (ix + 1 < nx) g.links.push_back({id(ix, iy), id(ix + 1, iy)});
+      if (iy + 1 < ny) g.links.push_back({id(ix, iy), id(ix, iy + 1)});
+      if (ix + 1 < nx && iy + 1 < ny) {
+        const std::uint32_t a = id(ix, iy), b = id(ix + 1, iy), c = id(ix, iy + 1), d = id(ix + 1, iy + 1);
+        if ((ix + iy) % 2 == 0) {
+          g.links.push_back({a, d});
+          g.faces.push_back({a, b, d});
+          g.faces.push_back({a, d, c});
+        } else {
+          g.links.push_back({b, c});
+          g.faces.push_back({a, b, c});
+          g.faces.push_back({b, d, c});
+        }
+      }
+    }
+  return g;
+}
+
+void finish_geometry(NetGeometry& g, const btSoftBody& sb) {
+  g.node_faces.assign(static_cast<std::size_t>(sb.m_nodes.size()), {});
+  g.rest_area_m2.clear();
+  g.max_edge_m = 0;
+  for (std::size_t k = 0; k < g.faces.size(); ++k) {
+    const auto& f = g.faces[k];
+    const btVector3& a = sb.m_nodes[static_cast<int>(f[0])].m_x;
+    const btVector3& b = sb.m_nodes[static_cast<int>(f[1])].m_x;
+    const btVector3& c = sb.m_nodes[static_cast<int>(f[2])].m_x;
+    for (auto n : f) g.node_faces[n].push_back(static_cast<std::uint32_t>(k));
+    g.rest_area_m2.push_back(0.5 * static_cast<double>((b - a).cross(c - a).length()));
+    g.max_edge_m = std::max({g.max_edge_m, static_cast<double>((b - a).length()),
+                             static_cast<double>((c - b).length()), static_cast<double>((a - c).length())});
+  }
+  g.stamp.assign(g.faces.size(), 0);
+}
+
+double point_triangle_distance2(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.squaredNorm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).squaredNorm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).squaredNorm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).squaredNorm();
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return (p - (a + ab * v + ac * w)).squaredNorm();
+}
+
+int nearest_face_within(const NetGeometry& g, const btSoftBody& sb, const Eigen::Vector3d& p, double reach) {
+  // Edges stretch under load: search a little beyond the rest edge length.
+  const double r = 1.5 * g.max_edge_m + reach;
+  const double r2 = r * r;
+  if (++g.stamp_now == 0) {
+    std::fill(g.stamp.begin(), g.stamp.end(), 0u);
+    g.stamp_now = 1;
+  }
+  int best = -1;
+  double best_d2 = reach * reach;
+  for (int k = 0; k < sb.m_nodes.size(); ++k) {
+    if ((to_eigen(sb.m_nodes[k].m_x) - p).squaredNorm() > r2) continue;
+    for (std::uint32_t fi : g.node_faces[static_cast<std::size_t>(k)]) {
+      if (g.stamp[fi] == g.stamp_now) continue;
+      g.stamp[fi] = g.stamp_now;
+      const auto& f = g.faces[fi];
+      const double d2 = point_triangle_distance2(p, to_eigen(sb.m_nodes[static_cast<int>(f[0])].m_x),
+                                                 to_eigen(sb.m_nodes[static_cast<int>(f[1])].m_x),
+                                                 to_eigen(sb.m_nodes[static_cast<int>(f[2])].m_x));
+      if (d2 <= best_d2) {
+        best_d2 = d2;
+        best = static_cast<int>(fi);
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace netrec::sim::detail
