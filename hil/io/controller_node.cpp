@@ -31,15 +31,15 @@ const control::ControllerOutputs& ControllerNode::tick(int64_t t_us) {
   ++ticks_;
   for (int i = 0; i < 2; ++i) {
     const auto m = to_setpoint_msg(last_.setpoint[static_cast<size_t>(i)], i, t_us, seq_setpoint_[i]++, node_.source_id);
-    bus_.publish(setpoint_channel(i), lcmlog::encode(m), t_us);
+    bus_.publish(node_.channel_prefix + setpoint_channel(i), lcmlog::encode(m), t_us);
   }
   for (const auto& tr : last_.transitions) {
     const auto e = to_supervisor_event_msg(tr, t_us, seq_event_++, node_.source_id);
-    bus_.publish(kSupervisorEventChannel, lcmlog::encode(e), t_us);
+    bus_.publish(node_.channel_prefix + kSupervisorEventChannel, lcmlog::encode(e), t_us);
   }
   // Published last: in a log it marks "the controller stepped here" (netrec-replay uses it).
   const auto s = to_supervisor_state_msg(last_, t_us, seq_state_++, node_.source_id);
-  bus_.publish(kSupervisorStateChannel, lcmlog::encode(s), t_us);
+  bus_.publish(node_.channel_prefix + kSupervisorStateChannel, lcmlog::encode(s), t_us);
   return last_;
 }
 

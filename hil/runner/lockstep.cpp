@@ -35,6 +35,11 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   double t_physics = 0, t_sensors = 0, t_controller = 0, t_render = 0, t_io = 0;
 
   OutputFiles files(opt.out_dir, sc.hil.gnss_format);
+  {
+    std::ofstream f(fs::path(opt.out_dir) / "scenario.toml");
+    f << "# Effective scenario of this run (" << sc.path << " + overrides), for netrec-replay.\n" << sc.effective_toml;
+    if (!f) throw std::runtime_error(opt.out_dir + "/scenario.toml: cannot write");
+  }
   lcmlog::InprocBus bus;
   lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string());
   lcmlog::Recorder recorder(bus, log_writer);

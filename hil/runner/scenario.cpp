@@ -104,6 +104,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   Scenario s;
   s.path = path;
   {
+    std::ostringstream os;
+    os << root;
+    s.effective_toml = os.str() + "\n";
+  }
+  {
     TableReader r(path, root["scenario"].as_table(), "scenario");
     r.get("name", s.meta.name);
     r.get("description", s.meta.description);

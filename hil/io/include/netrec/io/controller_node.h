@@ -24,6 +24,9 @@ namespace netrec::io {
 struct NodeConfig {
   double rate_hz = 100.0;
   std::string source_id = "controller";
+  // Prepended to every output channel ("REPLAY_" keeps a replay's outputs apart from the
+  // recorded ones when both are on one LCM network).
+  std::string channel_prefix;
 };
 
 class ControllerNode {

@@ -44,6 +44,9 @@ struct Scenario {
   FaultConfig faults;
   sim::SimConfig sim;
   control::ControllerConfig controller;
+  // The effective scenario (file + overrides) as TOML, written to RUNDIR/scenario.toml so
+  // netrec-replay and netrec-controller use exactly the configuration of the run.
+  std::string effective_toml;
 };
 
 class ScenarioError : public std::runtime_error {

@@ -1,0 +1,185 @@
+// netrec-controller: the recovery controller as a process (the binary that would fly).
+//   netrec-controller --config hil/scenarios/paper-nominal.toml                 (LCM udpm in and out)
+//   netrec-controller --config S.toml --source lcm:udpm://239.255.76.67:7667?ttl=0 --clock header
+//   netrec-controller --config S.toml --source out/demo/run.lcmlog --log replay.lcmlog
+// Inputs come only from --source URLs (hil/io/sources.h); the controller code never branches on
+// the kind of source. Outputs: SETPOINT_MR1/2, SUPERVISOR_STATE, SUPERVISOR_EVENT on --lcm-url
+// (and/or --log FILE). Clocks: "wall" steps on the system clock (µs since the epoch, the clock
+// live publishers stamp with); "header" steps on the newest sample time received (inputs played
+// by lcm-logplayer from a simulated run); log-only sources are replayed as fast as possible.
+// Watchdogs: stale or invalid inputs drive the supervisor to ABORT with the reason (the
+// supervisor judges staleness against the step time, so with --clock wall a silent source is
+// detected even when nothing arrives at all).
+// Exit codes: 0 ok, 1 runtime failure, 2 usage/config error.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <toml++/toml.h>
+
+#include "control/controller_config_toml.h"
+#include "netrec/io/controller_node.h"
+#include "netrec/io/log_driver.h"
+#include "netrec/io/sources.h"
+#include "netrec/lcmlog/lcm_log_writer.h"
+#include "netrec/lcmlog/message_bus.h"
+#include "netrec/lcmlog/recorder.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+int64_t wall_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Publishes to several buses (LCM network and/or a log file).
+class TeeBus final : public netrec::lcmlog::MessageBus {
+ public:
+  std::vector<netrec::lcmlog::MessageBus*> outs;
+  void publish(const std::string& c, std::span<const uint8_t> d, int64_t t) override {
+    for (auto* b : outs) b->publish(c, d, t);
+  }
+  void subscribe(const std::string&, netrec::lcmlog::BusHandler) override {}
+  int dispatch(int t) override {
+    int n = 0;
+    for (auto* b : outs) n += std::max(0, b->dispatch(t));
+    return n;
+  }
+  std::string describe() const override { return "tee"; }
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"netrec-controller: the recovery controller behind LCM (sources by URL; sim, replay and live look the same)"};
+  std::string config, lcm_url = "udpm://239.255.76.67:7667?ttl=0", clock = "wall", prefix, log_path;
+  std::vector<std::string> sources;
+  double duration_s = 0.0, rate_hz = 0.0;
+  bool json = false, no_publish = false, quiet = false;
+  app.add_option("--config", config, "scenario/config TOML with a [controller] table (and [hil].controller_rate_hz)")->check(CLI::ExistingFile);
+  app.add_option("--source", sources, "input source URL (repeatable); default lcm:<--lcm-url>");
+  app.add_option("--lcm-url", lcm_url, "LCM provider the outputs are published on")->capture_default_str();
+  app.add_option("--clock", clock, "wall | header (time from input sample times, for lcm-logplayer)")->check(CLI::IsMember({"wall", "header"}))->capture_default_str();
+  app.add_option("--rate", rate_hz, "controller rate in Hz (default: [hil].controller_rate_hz or 100)");
+  app.add_option("--duration", duration_s, "stop after this many seconds of controller time (0 = until SIGTERM / end of logs)");
+  app.add_option("--channel-prefix", prefix, "prefix for the output channels, e.g. REPLAY_");
+  app.add_option("--log", log_path, "also write the outputs to this LCM log");
+  app.add_flag("--no-publish", no_publish, "do not publish on LCM (with --log)");
+  app.add_flag("--json", json, "print a JSON summary at exit");
+  app.add_flag("-q,--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  netrec::control::ControllerConfig cfg;
+  double cfg_rate = 100.0;
+  try {
+    if (!config.empty()) {
+      const toml::table root = toml::parse_file(config);
+      cfg = netrec::control::parse_controller_config(root);
+      if (auto r = root["hil"]["controller_rate_hz"].value<double>()) cfg_rate = *r;
+    }
+  } catch (const toml::parse_error& e) {
+    std::fprintf(stderr, "netrec-controller: %s: line %u: %s\n", config.c_str(), e.source().begin.line, std::string(e.description()).c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netrec-controller: %s: %s\n", config.c_str(), e.what());
+    return 2;
+  }
+  if (sources.empty()) sources.push_back("lcm:" + lcm_url);
+
+  std::vector<std::unique_ptr<netrec::io::InputSource>> srcs;
+  bool all_logs = true;
+  try {
+    for (const auto& u : sources) {
+      srcs.push_back(netrec::io::open_source(u));
+      all_logs = all_logs && srcs.back()->next_arrival_us().has_value();
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "netrec-controller: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netrec-controller: %s\n", e.what());
+    return 2;
+  }
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  try {
+    TeeBus out;
+    std::unique_ptr<netrec::lcmlog::MessageBus> lcm_out;
+    if (!no_publish) {
+      lcm_out = netrec::lcmlog::open_bus(lcm_url);
+      out.outs.push_back(lcm_out.get());
+    }
+    netrec::lcmlog::InprocBus log_bus;
+    std::unique_ptr<netrec::lcmlog::LcmLogWriter> writer;
+    std::unique_ptr<netrec::lcmlog::Recorder> rec;
+    if (!log_path.empty()) {
+      writer = std::make_unique<netrec::lcmlog::LcmLogWriter>(log_path);
+      rec = std::make_unique<netrec::lcmlog::Recorder>(log_bus, *writer);
+      out.outs.push_back(&log_bus);
+    }
+    netrec::io::NodeConfig nc;
+    nc.rate_hz = rate_hz > 0 ? rate_hz : cfg_rate;
+    nc.channel_prefix = prefix;
+    netrec::io::ControllerNode node(cfg, nc, out);
+    std::string last_state;
+    auto report = [&](int64_t t_us, const netrec::control::ControllerOutputs& o) {
+      out.dispatch(0);
+      for (const auto& tr : o.transitions) {
+        if (!quiet) std::fprintf(stderr, "netrec-controller: t=%.3f s %s -> %s: %s\n", t_us * 1e-6, netrec::control::to_string(tr.from),
+                                 netrec::control::to_string(tr.to), tr.reason.c_str());
+      }
+      last_state = netrec::control::to_string(o.state);
+    };
+    if (all_logs) {
+      netrec::io::LogDriveOptions lo;
+      lo.stop = &g_stop;
+      lo.on_tick = report;
+      netrec::io::drive_from_logs(srcs, node, lo);
+    } else {
+      std::vector<netrec::io::TimedInput> batch;
+      std::optional<int64_t> next_tick, first_tick;
+      int64_t header_now = 0;
+      while (!g_stop.load()) {
+        batch.clear();
+        for (auto& s : srcs) s->poll(std::numeric_limits<int64_t>::max(), batch);
+        for (const auto& in : batch) {
+          std::visit([&](const auto& m) { header_now = std::max(header_now, m.header.t_us); }, in.msg);
+        }
+        const int64_t now = clock == "wall" ? wall_us() : header_now;
+        if (now > 0 && !next_tick) next_tick = node.next_tick_after(now);
+        // In header mode ticks are due once a sample newer than the tick time arrived; inputs
+        // arriving in the same batch are delivered first (they are older than `now`).
+        for (const auto& in : batch) node.on_input(in);
+        while (next_tick && now >= *next_tick && !g_stop.load()) {
+          if (!first_tick) first_tick = *next_tick;
+          report(*next_tick, node.tick(*next_tick));
+          *next_tick += node.period_us();
+          if (duration_s > 0 && (*next_tick - *first_tick) * 1e-6 >= duration_s) g_stop.store(true);
+        }
+        if (batch.empty()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    }
+    if (writer) writer->close();
+    if (json) {
+      nlohmann::json j = {{"ticks", node.ticks()}, {"inputs", node.inputs()}, {"final_state", last_state}};
+      nlohmann::json js = nlohmann::json::array();
+      for (const auto& tr : node.controller().history()) js.push_back({tr.t_s, netrec::control::to_string(tr.to), tr.reason});
+      j["supervisor_states"] = js;
+      uint64_t errs = 0;
+      for (const auto& s : srcs) errs += s->errors();
+      j["source_errors"] = errs;
+      std::cout << j.dump(2) << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netrec-controller: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
