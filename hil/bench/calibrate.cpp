@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -114,6 +115,20 @@ CalibrateResult calibrate(const Session& s, const CalibrateOptions& o) {
     for (const auto& sr : r.search.short_runs)
       e << "; a load at " << fmt(sr.mean_mv_per_v, 5) << " mV/V held only " << fmt(sr.duration_s(), 2) << " s ("
         << span(s, sr) << "): mass removed too early?";
+    // A mass hung too briefly to settle leaves no quiet run at all, only a long unsettled
+    // stretch between two plateaus: name those much longer than the usual change of masses.
+    if (pl.size() >= 3) {
+      std::vector<double> gaps;
+      for (size_t i = 1; i < pl.size(); ++i) gaps.push_back(static_cast<double>(pl[i].t_begin_us - pl[i - 1].t_end_us) * 1e-6);
+      std::vector<double> sorted = gaps;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      const double med = sorted[sorted.size() / 2];
+      for (size_t i = 0; i < gaps.size(); ++i)
+        if (gaps[i] > std::max(2.0 * med, med + 0.5))
+          e << "; the reading did not settle for " << fmt(gaps[i], 1) << " s between plateau #" << i + 1 << " and #"
+            << i + 2 << " (" << fmt(ts(s, pl[i].t_end_us), 1) << "-" << fmt(ts(s, pl[i + 1].t_begin_us), 1)
+            << " s): a mass removed too early (held < " << fmt(o.plateau.min_plateau_s, 1) << " s)?";
+    }
     e << ". Plateaus found:";
     for (size_t i = 0; i < pl.size(); ++i) e << " #" << i + 1 << " " << span(s, pl[i]) << " " << fmt(pl[i].mean_mv_per_v, 5) << " mV/V;";
     r.error = e.str();

@@ -20,7 +20,7 @@ namespace netrec::bench {
 struct PlateauOptions {
   double block_s = 0.1;
   double min_plateau_s = 2.0;
-  double min_candidate_s = 0.5;
+  double min_candidate_s = 0.2;
   double settle_trim_s = 0.3;
   double quiet_factor = 2.5;
   double tol_sigma = 8.0;
