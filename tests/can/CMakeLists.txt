@@ -33,3 +33,5 @@ netrec_add_fuzzer(NAME fuzz_candump_parser SOURCES fuzz_candump_parser.cpp LIBS 
 netrec_add_fuzzer(NAME fuzz_can_frame_decoder SOURCES fuzz_can_frame_decoder.cpp LIBS netrec_can netrec_tension
                   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_frames)
 target_compile_definitions(fuzz_can_frame_decoder PRIVATE NETREC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+netrec_add_gtest(NAME test_netrec_log SOURCES test_netrec_log.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
+add_dependencies(test_netrec_log netrec-log)

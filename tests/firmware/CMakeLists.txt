@@ -11,3 +11,9 @@ if(NETREC_ARM_GXX)
 else()
   message(STATUS "arm-none-eabi-g++ not found: firmware_mcu_build test not added")
 endif()
+
+if(TARGET netrec-sensor-node)
+  netrec_add_gtest(NAME test_sensor_node_cli SOURCES test_sensor_node_cli.cpp
+                   LIBS netrec_can netrec_firmware nlohmann_json::nlohmann_json LABELS integration)
+  add_dependencies(test_sensor_node_cli netrec-sensor-node)
+endif()
