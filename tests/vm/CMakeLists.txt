@@ -56,3 +56,8 @@ netrec_vm_script_test(NAME test_vm_runner SCRIPT test_vm_runner.sh TIMEOUT 150)
 # The guest's kernel CAN stack and can-utils as peers, raw sockets only (no netrec code): when a
 # backend test fails, this one says whether the environment or our code is at fault.
 netrec_vm_test(NAME test_vm_kernel_can SOURCES test_vm_kernel_can.cpp TIMEOUT 90)
+
+if(TARGET netrec_can)
+  # netrec's SocketCAN backend: send/receive, options, filters, timestamps, error frames, FD, drops.
+  netrec_vm_test(NAME test_vm_socketcan SOURCES test_vm_socketcan.cpp LIBS netrec_can TIMEOUT 90)
+endif()
