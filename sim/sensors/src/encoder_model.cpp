@@ -13,11 +13,11 @@ GimbalAngles gimbal_angles_from_direction(const std::array<double, 3>& u) {
   const double n = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
   if (!(n > 0.0)) return {};
   const double ux = u[0] / n, uy = u[1] / n, uz = u[2] / n;
-  return {std::atan2(-uy, uz), std::asin(std::clamp(ux, -1.0, 1.0))};
+  return {std::asin(std::clamp(-uy, -1.0, 1.0)), std::atan2(ux, uz)};
 }
 
 std::array<double, 3> direction_from_gimbal_angles(const GimbalAngles& a) {
-  return {std::sin(a.theta_rad), -std::sin(a.phi_rad) * std::cos(a.theta_rad),
+  return {std::cos(a.phi_rad) * std::sin(a.theta_rad), -std::sin(a.phi_rad),
           std::cos(a.phi_rad) * std::cos(a.theta_rad)};
 }
 
@@ -36,9 +36,9 @@ std::uint16_t mts360_error_word(bool weak) {
   return static_cast<std::uint16_t>(0x2u | (weak ? (1u << 5) : (1u << 4)));
 }
 
-std::array<std::uint8_t, 6> mts360_spi_transfer(std::uint16_t word) {
+std::array<std::uint8_t, 4> mts360_spi_answer(std::uint16_t word) {
   const auto inv = static_cast<std::uint16_t>(~word);
-  return {0xFF, 0xFF, static_cast<std::uint8_t>(word >> 8), static_cast<std::uint8_t>(word & 0xFF),
+  return {static_cast<std::uint8_t>(word >> 8), static_cast<std::uint8_t>(word & 0xFF),
           static_cast<std::uint8_t>(inv >> 8), static_cast<std::uint8_t>(inv & 0xFF)};
 }
 
@@ -63,7 +63,7 @@ std::array<EncoderSpiResponse, 2> EncoderModel::read(const GimbalAngles& truth, 
     const double noisy = a[k] + rng_.normal(cfg_.noise_deg);
     const bool err = cfg_.field_error_probability > 0 && rng_.uniform() < cfg_.field_error_probability;
     r.word = err ? mts360_error_word(true) : mts360_angle_word(noisy, cfg_.resolution_bits);
-    r.rx = mts360_spi_transfer(r.word);
+    r.rx = mts360_spi_answer(r.word);
   }
   return out;
 }

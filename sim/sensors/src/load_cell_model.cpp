@@ -18,8 +18,8 @@ double LoadCellModel::bridge_mvpv(double tension_n, double t_s) const {
 }
 
 double LoadCellModel::counts_per_mvpv() const {
-  // Ratiometric: V_in = mV/V * 1e-3 * Vexc, full scale = 0.5 * Vexc / gain.
-  return 1e-3 * cfg_.adc_gain / 0.5 * std::ldexp(1.0, cfg_.adc_bits - 1);
+  // Ratiometric ADS1220: V_in = mV/V * 1e-3 * Vexc, full scale = +-Vref / gain with Vref = Vexc.
+  return 1e-3 * cfg_.adc_gain * std::ldexp(1.0, cfg_.adc_bits - 1);
 }
 
 AdcConversion LoadCellModel::convert(double tension_n, double t_s) {
@@ -37,8 +37,7 @@ AdcConversion LoadCellModel::convert(double tension_n, double t_s) {
   }
   c.code = static_cast<std::int32_t>(code);
   const auto u = static_cast<std::uint32_t>(c.code);
-  // Left-justify a narrower ADC in the 24-bit frame? No: bits <= 24 are sent right-aligned in
-  // adc_bits, MSB first, padded to 3 bytes as a sign-extended 24-bit value.
+  // Sent as a 24-bit two's complement value, MSB first (narrower ADCs right-aligned).
   c.bytes = {static_cast<std::uint8_t>((u >> 16) & 0xFF), static_cast<std::uint8_t>((u >> 8) & 0xFF),
              static_cast<std::uint8_t>(u & 0xFF)};
   return c;

@@ -1,10 +1,359 @@
+// parse_sim_config / validate_sim_config. Every key here is documented in docs/SIMULATOR.md.
 #include "netrec/sim/sim_config.hpp"
 
 #include <toml++/toml.h>
 
-namespace netrec::sim {
+#include <cmath>
+#include <set>
+#include <sstream>
 
-SimConfig parse_sim_config(const toml::table&) { return SimConfig{}; }
-void validate_sim_config(const SimConfig&) {}
+namespace netrec::sim {
+namespace {
+
+std::string where(const toml::node& n) {
+  const auto& src = n.source();
+  std::ostringstream o;
+  if (src.path && !src.path->empty()) o << *src.path << ":";
+  if (src.begin.line > 0) o << src.begin.line << ": ";
+  return o.str();
+}
+
+const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+// Reads the keys of one table, remembers which were read, and rejects the rest.
+class TableReader {
+ public:
+  TableReader(const toml::table& t, std::string name) : t_(t), name_(std::move(name)) {}
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
+    throw ConfigError(where(n) + name_ + "." + key + ": " + what);
+  }
+
+  const toml::node* get(const std::string& key) {
+    used_.insert(key);
+    return t_.get(key);
+  }
+
+  void number(const std::string& key, double& out, double lo, double hi) {
+    const toml::node* n = get(key);
+    if (!n) return;
+    double v = 0;
+    if (auto i = n->value_exact<std::int64_t>()) v = static_cast<double>(*i);
+    else if (auto d = n->value_exact<double>()) v = *d;
+    else fail(*n, key, std::string("expected a number, got ") + type_name(*n));
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream o;
+      o << v << " out of range [" << lo << ", " << hi << "]";
+      fail(*n, key, o.str());
+    }
+    out = v;
+  }
+
+  void integer(const std::string& key, int& out, int lo, int hi) {
+    const toml::node* n = get(key);
+    if (!n) return;
+    auto i = n->value_exact<std::int64_t>();
+    if (!i) fail(*n, key, "expected an integer");
+    if (*i < lo || *i > hi) fail(*n, key, std::to_string(*i) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out = static_cast<int>(*i);
+  }
+
+  void boolean(const std::string& key, bool& out) {
+    const toml::node* n = get(key);
+    if (!n) return;
+    auto b = n->value_exact<bool>();
+    if (!b) fail(*n, key, "expected true or false");
+    out = *b;
+  }
+
+  std::string string(const std::string& key, const std::string& dflt, std::initializer_list<const char*> allowed) {
+    const toml::node* n = get(key);
+    if (!n) return dflt;
+    auto s = n->value_exact<std::string>();
+    if (!s) fail(*n, key, "expected a string");
+    for (const char* a : allowed)
+      if (*s == a) return *s;
+    std::string list;
+    for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
+    fail(*n, key, "\"" + *s + "\" is not one of " + list);
+  }
+
+  static Vec3 vec3_of(const TableReader& r, const toml::node& n, const std::string& key, double lo, double hi) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) r.fail(n, key, "expected an array of 3 numbers");
+    Vec3 v{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const toml::node& e = *a->get(k);
+      if (auto i = e.value_exact<std::int64_t>()) v[k] = static_cast<double>(*i);
+      else if (auto d = e.value_exact<double>()) v[k] = *d;
+      else r.fail(e, key, "element " + std::to_string(k) + " is not a number");
+      if (!std::isfinite(v[k]) || v[k] < lo || v[k] > hi) r.fail(e, key, "element " + std::to_string(k) + " out of range");
+    }
+    return v;
+  }
+
+  void vec3(const std::string& key, Vec3& out, double lo = -1e7, double hi = 1e7) {
+    const toml::node* n = get(key);
+    if (n) out = vec3_of(*this, *n, key, lo, hi);
+  }
+
+  void vec3_list(const std::string& key, std::vector<Vec3>& out) {
+    const toml::node* n = get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, key, "expected an array of [x, y, z] arrays");
+    out.clear();
+    for (const auto& e : *a) out.push_back(vec3_of(*this, e, key, -10.0, 10.0));
+  }
+
+  const toml::table* subtable(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(*n, key, "expected a table");
+    return n->as_table();
+  }
+
+  void finish() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) fail(v, key, "unknown key");
+    }
+  }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  const toml::table& t_;
+  std::string name_;
+  std::set<std::string> used_;
+};
+
+const toml::table* table_of(const toml::table& root, const char* name) {
+  const toml::node* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) throw ConfigError(where(*n) + name + ": expected a table");
+  return n->as_table();
+}
+
+void read_world(TableReader r, WorldConfig& c) {
+  r.number("physics_rate_hz", c.physics_rate_hz, 100.0, 20000.0);
+  r.number("gravity_mps2", c.gravity_mps2, 0.0, 30.0);
+  r.number("air_density_kgpm3", c.air_density_kgpm3, 0.0, 5.0);
+  r.number("origin_lat_deg", c.origin.lat_deg, -89.0, 89.0);
+  r.number("origin_lon_deg", c.origin.lon_deg, -180.0, 180.0);
+  r.number("origin_height_m", c.origin.height_m, -500.0, 9000.0);
+  r.number("ground_down_m", c.ground_down_m, -10000.0, 10000.0);
+  r.finish();
+}
+
+void read_multirotor(TableReader r, MultirotorConfig& c) {
+  r.number("mass_kg", c.mass_kg, 0.1, 100.0);
+  r.vec3("inertia_kgm2", c.inertia_kgm2, 1e-4, 100.0);
+  r.integer("motor_count", c.motor_count, 4, 12);
+  r.number("motor_to_motor_m", c.motor_to_motor_m, 0.1, 5.0);
+  r.number("thrust_to_hover_ratio", c.thrust_to_hover_ratio, 1.05, 10.0);
+  r.number("hover_load_kg", c.hover_load_kg, -1.0, 100.0);
+  r.number("yaw_moment_per_thrust_m", c.yaw_moment_per_thrust_m, 1e-4, 1.0);
+  r.number("motor_time_constant_s", c.motor_time_constant_s, 0.0, 1.0);
+  r.number("attitude_bandwidth_radps", c.attitude_bandwidth_radps, 0.5, 100.0);
+  r.number("attitude_damping", c.attitude_damping, 0.1, 5.0);
+  r.number("max_tilt_deg", c.max_tilt_deg, 1.0, 80.0);
+  r.number("drag_area_m2", c.drag_area_m2, 0.0, 10.0);
+  r.number("yaw_deg", c.yaw_deg, -360.0, 360.0);
+  r.number("setpoint_timeout_s", c.setpoint_timeout_s, 0.001, 1e6);
+  r.vec3("start_ned_m_1", c.start_ned_m_1);
+  r.vec3("start_ned_m_2", c.start_ned_m_2);
+  r.vec3("start_velocity_ned_mps", c.start_velocity_ned_mps, -100.0, 100.0);
+  r.finish();
+}
+
+void read_net(TableReader r, NetConfig& c) {
+  const std::string model = r.string("model", c.model == NetModel::kSoft ? "soft" : "rigid", {"soft", "rigid"});
+  c.model = model == "soft" ? NetModel::kSoft : NetModel::kRigid;
+  r.number("width_m", c.width_m, 0.5, 50.0);
+  r.number("height_m", c.height_m, 0.5, 50.0);
+  r.number("areal_density_kgpm2", c.areal_density_kgpm2, 0.001, 2.0);
+  r.integer("nodes_across", c.nodes_across, 3, 101);
+  r.integer("nodes_down", c.nodes_down, 3, 101);
+  r.number("link_stiffness", c.link_stiffness, 0.01, 1.0);
+  r.number("anchor_hardness", c.anchor_hardness, 0.01, 1.0);
+  r.number("friction", c.friction, 0.0, 1.0);
+  r.number("damping", c.damping, 0.0, 1.0);
+  r.integer("position_iterations", c.position_iterations, 1, 100);
+  r.number("collision_margin_m", c.collision_margin_m, 0.001, 0.5);
+  r.number("drag_coefficient", c.drag_coefficient, 0.0, 2.0);
+  r.number("linear_damping_nspm2", c.linear_damping_nspm2, 0.0, 10.0);
+  r.finish();
+}
+
+void read_wires(TableReader r, WireConfig& c) {
+  r.number("length_m", c.length_m, 0.05, 50.0);
+  r.number("attach_below_cog_m", c.attach_below_cog_m, -1.0, 2.0);
+  r.number("stiffness_npm", c.stiffness_npm, 1.0, 1e7);
+  r.number("damping_nspm", c.damping_nspm, 0.0, 1e4);
+  r.finish();
+}
+
+void read_aircraft(TableReader r, AircraftConfig& c) {
+  r.boolean("enabled", c.enabled);
+  r.number("mass_kg", c.mass_kg, 0.1, 100.0);
+  r.vec3("inertia_kgm2", c.inertia_kgm2, 1e-4, 100.0);
+  r.number("speed_mps", c.speed_mps, 0.0, 100.0);
+  r.vec3("start_ned_m", c.start_ned_m);
+  r.number("course_deg", c.course_deg, -360.0, 360.0);
+  r.number("span_m", c.span_m, 0.2, 10.0);
+  r.number("root_chord_m", c.root_chord_m, 0.05, 5.0);
+  r.number("sweep_deg", c.sweep_deg, -10.0, 60.0);
+  r.number("thickness_m", c.thickness_m, 0.01, 1.0);
+  r.number("wing_area_m2", c.wing_area_m2, 0.01, 20.0);
+  r.number("cl_alpha_per_rad", c.cl_alpha_per_rad, 0.1, 10.0);
+  r.number("cl_max", c.cl_max, 0.1, 3.0);
+  r.number("cd0", c.cd0, 0.0, 1.0);
+  r.number("induced_drag_k", c.induced_drag_k, 0.0, 1.0);
+  r.number("cd_90", c.cd_90, 0.0, 3.0);
+  r.number("rotational_damping_nms", c.rotational_damping_nms, 0.0, 100.0);
+  r.number("hull_margin_m", c.hull_margin_m, 0.001, 0.2);
+  r.finish();
+}
+
+void read_hooks(TableReader r, HookConfig& c) {
+  r.vec3_list("points_body_m", c.points_body_m);
+  r.number("engage_distance_m", c.engage_distance_m, 0.001, 1.0);
+  r.number("break_force_n", c.break_force_n, 0.0, 1e6);
+  r.number("engage_window_s", c.engage_window_s, 0.0, 1e6);
+  r.finish();
+}
+
+void read_wind(TableReader r, WindConfig& c) {
+  r.vec3("steady_ned_mps", c.steady_ned_mps, -60.0, 60.0);
+  r.number("turbulence_w20_mps", c.turbulence_w20_mps, 0.0, 60.0);
+  r.vec3("sigma_mps", c.sigma_mps, 0.0, 30.0);
+  r.vec3("length_m", c.length_m, 0.0, 10000.0);
+  r.finish();
+}
+
+void read_sensors(TableReader r, SensorsConfig& c) {
+  if (const toml::table* t = r.subtable("load_cell")) {
+    TableReader s(*t, r.name() + ".load_cell");
+    auto& l = c.load_cell;
+    s.boolean("enabled", l.enabled);
+    s.number("capacity_n", l.capacity_n, 1.0, 1e6);
+    s.number("sensitivity_mvpv", l.sensitivity_mvpv, 0.01, 100.0);
+    s.number("offset_mvpv", l.offset_mvpv, -100.0, 100.0);
+    s.number("nonlinearity_fs", l.nonlinearity_fs, -0.1, 0.1);
+    s.number("drift_mvpv_per_s", l.drift_mvpv_per_s, -1.0, 1.0);
+    s.number("noise_nv_rms", l.noise_nv_rms, 0.0, 1e7);
+    s.number("excitation_v", l.excitation_v, 0.1, 20.0);
+    s.number("adc_gain", l.adc_gain, 1.0, 1024.0);
+    s.number("rate_sps", l.rate_sps, 0.1, 100000.0);
+    s.integer("adc_bits", l.adc_bits, 8, 24);
+    s.finish();
+  }
+  if (const toml::table* t = r.subtable("encoder")) {
+    TableReader s(*t, r.name() + ".encoder");
+    auto& e = c.encoder;
+    s.boolean("enabled", e.enabled);
+    s.number("rate_hz", e.rate_hz, 0.1, 100000.0);
+    s.number("noise_deg", e.noise_deg, 0.0, 30.0);
+    s.integer("resolution_bits", e.resolution_bits, 4, 14);
+    s.number("field_error_probability", e.field_error_probability, 0.0, 1.0);
+    s.number("a1_zero_deg", e.a1_zero_deg, -360.0, 360.0);
+    s.number("a2_zero_deg", e.a2_zero_deg, -360.0, 360.0);
+    s.number("a1_sign", e.a1_sign, -1.0, 1.0);
+    s.number("a2_sign", e.a2_sign, -1.0, 1.0);
+    s.finish();
+    for (const auto& [k, v] : std::initializer_list<std::pair<const char*, double>>{{"a1_sign", e.a1_sign}, {"a2_sign", e.a2_sign}})
+      if (v != 1.0 && v != -1.0) s.fail(*t->get(k), k, "must be 1 or -1");
+  }
+  if (const toml::table* t = r.subtable("gnss")) {
+    TableReader s(*t, r.name() + ".gnss");
+    auto& g = c.gnss;
+    s.boolean("enabled", g.enabled);
+    s.number("rate_hz", g.rate_hz, 0.1, 100.0);
+    s.number("latency_s", g.latency_s, 0.0, 5.0);
+    s.number("sigma_fixed_h_m", g.sigma_fixed_h_m, 0.0, 100.0);
+    s.number("sigma_fixed_v_m", g.sigma_fixed_v_m, 0.0, 100.0);
+    s.number("sigma_float_h_m", g.sigma_float_h_m, 0.0, 100.0);
+    s.number("sigma_float_v_m", g.sigma_float_v_m, 0.0, 100.0);
+    s.number("sigma_single_h_m", g.sigma_single_h_m, 0.0, 100.0);
+    s.number("sigma_single_v_m", g.sigma_single_v_m, 0.0, 100.0);
+    s.number("sigma_vel_mps", g.sigma_vel_mps, 0.0, 100.0);
+    s.number("noise_correlation_s", g.noise_correlation_s, 0.0, 1e4);
+    s.number("mean_fixed_s", g.mean_fixed_s, 0.0, 1e6);
+    s.number("mean_float_s", g.mean_float_s, 0.0, 1e6);
+    s.integer("initial_quality", g.initial_quality, 0, 4);
+    s.integer("num_sv", g.num_sv, 0, 64);
+    const std::string f = s.string("format", "ubx", {"ubx", "rtklib", "both"});
+    g.format = f == "ubx" ? GnssOutputFormat::kUbxNavPvt : (f == "rtklib" ? GnssOutputFormat::kRtklibLlh : GnssOutputFormat::kBoth);
+    s.vec3("antenna_body_m", g.antenna_body_m, -10.0, 10.0);
+    int week = g.gps_week;
+    s.integer("gps_week", week, 0, 9999);
+    g.gps_week = static_cast<std::uint16_t>(week);
+    s.number("gps_tow_start_s", g.gps_tow_start_s, 0.0, 604799.0);
+    s.integer("leap_seconds", g.leap_seconds, 0, 100);
+    s.finish();
+  }
+  if (const toml::table* t = r.subtable("attitude")) {
+    TableReader s(*t, r.name() + ".attitude");
+    auto& a = c.attitude;
+    s.boolean("enabled", a.enabled);
+    s.number("rate_hz", a.rate_hz, 0.1, 10000.0);
+    s.number("noise_roll_pitch_deg", a.noise_roll_pitch_deg, 0.0, 30.0);
+    s.number("noise_yaw_deg", a.noise_yaw_deg, 0.0, 90.0);
+    s.number("noise_rate_dps", a.noise_rate_dps, 0.0, 100.0);
+    s.number("latency_s", a.latency_s, 0.0, 5.0);
+    s.finish();
+  }
+  r.finish();
+}
+
+}  // namespace
+
+SimConfig parse_sim_config(const toml::table& root) {
+  SimConfig c;
+  if (auto* t = table_of(root, "world")) read_world(TableReader(*t, "world"), c.world);
+  if (auto* t = table_of(root, "multirotor")) read_multirotor(TableReader(*t, "multirotor"), c.multirotor);
+  if (auto* t = table_of(root, "net")) read_net(TableReader(*t, "net"), c.net);
+  if (auto* t = table_of(root, "wires")) read_wires(TableReader(*t, "wires"), c.wires);
+  if (auto* t = table_of(root, "aircraft")) read_aircraft(TableReader(*t, "aircraft"), c.aircraft);
+  if (auto* t = table_of(root, "hooks")) read_hooks(TableReader(*t, "hooks"), c.hooks);
+  if (auto* t = table_of(root, "wind")) read_wind(TableReader(*t, "wind"), c.wind);
+  if (auto* t = table_of(root, "sensors")) read_sensors(TableReader(*t, "sensors"), c.sensors);
+  validate_sim_config(c);
+  return c;
+}
+
+void validate_sim_config(const SimConfig& c) {
+  auto req = [](bool ok, const std::string& msg) {
+    if (!ok) throw ConfigError(msg);
+  };
+  req(std::isfinite(c.world.physics_rate_hz) && c.world.physics_rate_hz >= 100 && c.world.physics_rate_hz <= 20000,
+      "world.physics_rate_hz: must be in [100, 20000]");
+  req(c.multirotor.mass_kg > 0, "multirotor.mass_kg: must be > 0");
+  req(c.multirotor.motor_count >= 4, "multirotor.motor_count: must be >= 4");
+  req(c.multirotor.thrust_to_hover_ratio > 1.0, "multirotor.thrust_to_hover_ratio: must be > 1 (else it cannot hover)");
+  req(c.net.nodes_across >= 3 && c.net.nodes_down >= 3, "net.nodes_across/nodes_down: must be >= 3");
+  req(c.net.position_iterations >= 1, "net.position_iterations: must be >= 1");
+  req(c.net_mass_kg() > 0, "net: width_m * height_m * areal_density_kgpm2 must be > 0");
+  req(c.wires.length_m > 0 && c.wires.stiffness_npm > 0, "wires.length_m/stiffness_npm: must be > 0");
+  req(c.aircraft.mass_kg > 0, "aircraft.mass_kg: must be > 0");
+  req(c.sensors.load_cell.rate_sps > 0 && c.sensors.encoder.rate_hz > 0 && c.sensors.attitude.rate_hz > 0 &&
+          c.sensors.gnss.rate_hz > 0,
+      "sensors.*.rate: must be > 0");
+  const Vec3& a = c.multirotor.start_ned_m_1;
+  const Vec3& b = c.multirotor.start_ned_m_2;
+  const double sep = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+  req(sep > 0.5, "multirotor.start_ned_m_1/start_ned_m_2: the multirotors must start > 0.5 m apart");
+}
 
 }  // namespace netrec::sim

@@ -96,6 +96,7 @@ struct World::Impl {
   int corner_node[2] = {0, 0};              // soft: node index of wire i's corner
   Vector3d plate_corner_local[2];           // rigid: corner in the plate frame
   std::vector<double> node_mass;
+  double corner_mass_kg = 1.0;              // mass at the wire's net end (implicit cord force)
 
   std::unique_ptr<btRigidBody> aircraft;
   struct Hook {
@@ -301,6 +302,7 @@ void World::Impl::build_net(const Vector3d& top_left, const Vector3d& top_right,
     node_mass.resize(static_cast<std::size_t>(net->m_nodes.size()));
     for (int k = 0; k < net->m_nodes.size(); ++k)
       node_mass[static_cast<std::size_t>(k)] = net->m_nodes[k].m_im > 0 ? 1.0 / net->m_nodes[k].m_im : 0.0;
+    corner_mass_kg = node_mass[static_cast<std::size_t>(corner_node[0])];
   } else {
     // Rigid plate (the paper's model): thin box in the y-z plane.
     const Vector3d centre = 0.5 * (top_left + top_right) + 0.5 * down;
@@ -314,6 +316,7 @@ void World::Impl::build_net(const Vector3d& top_left, const Vector3d& top_right,
     shapes.push_back(std::move(shape));
     plate_corner_local[0] = top_right - centre;
     plate_corner_local[1] = top_left - centre;
+    corner_mass_kg = 0.5 * mass;
   }
 }
 
@@ -392,9 +395,13 @@ void World::Impl::compute_wires() {
     Vector3d u(0, 0, 1);
     if (len > 1e-9) u = d / len;
     if (len > wc.length_m) {
-      // Elastic cord, pull only: spring on the stretch, damper on the stretch rate while taut.
+      // Elastic cord, pull only. Linearly implicit in the corner (backward Euler along the
+      // wire, multirotor treated as much heavier): T = (k x + (k h + c) v) / (1 + (k h + c) h / m)
+      // is stable for any stiffness and net resolution, conserves momentum (the same force acts
+      // on both ends) and tends to k x + c v as h -> 0; at rest it is exactly the load.
       const Vector3d vrel = corner_vel(i) - point_velocity(*mr[i].body, a);
-      tension = std::max(0.0, wc.stiffness_npm * (len - wc.length_m) + wc.damping_nspm * vrel.dot(u));
+      const double kc = wc.stiffness_npm * h + wc.damping_nspm;
+      tension = std::max(0.0, (wc.stiffness_npm * (len - wc.length_m) + kc * vrel.dot(u)) / (1.0 + kc * h / corner_mass_kg));
     }
     const Vector3d f = tension * u;  // on the multirotor, toward the net
     const Eigen::Matrix3d R = to_eigen(mr[i].body->getCenterOfMassTransform().getBasis());

@@ -1,11 +1,12 @@
 // Gimbal encoder model: wire direction -> two gimbal angles -> two MTS-360 SPI responses.
 //
-// Gimbal kinematics (must match the tension driver's inverse): u = unit vector of the wire from
-// the attachment point toward the net, in the multirotor body frame (x fwd, y right, z down);
-// hanging straight down u = (0, 0, 1). phi = atan2(-u_y, u_z) (rotation about body x),
-// theta = asin(u_x) (rotation about the gimbal's second axis) so that
-// u = (sin th, -sin ph cos th, cos ph cos th). Encoder angles: a1 = a1_zero + phi / a1_sign...,
-// i.e. phi = a1_sign * (a1 - a1_zero), theta = a2_sign * (a2 - a2_zero) (NTNU mounting default).
+// Gimbal kinematics = the inverse of the tension driver's (drivers/tension/gimbal.h):
+// u = unit vector of the wire from the attachment point toward the net, in the multirotor body
+// frame (x fwd, y right, z down), hanging straight down u = (0, 0, 1);
+//   u = R_y(theta) R_x(phi) e_z = (cos phi sin theta, -sin phi, cos phi cos theta)
+//   phi = asin(-u_y), theta = atan2(u_x, u_z).
+// Encoder angles from the mounting: phi = a1_sign * (a1 - a1_zero), theta = a2_sign * (a2 - a2_zero)
+// (NTNU: phi = -(a1 - 180 deg), theta = a2 - 180 deg).
 #pragma once
 
 #include <array>
@@ -29,7 +30,7 @@ std::array<double, 3> direction_from_gimbal_angles(const GimbalAngles& a);
 std::uint16_t mts360_angle_word(double angle_deg, int resolution_bits);
 // Error word: bits[1:0] = 10, bit 5 field too weak (weak = true) or bit 4 too strong.
 std::uint16_t mts360_error_word(bool weak);
-std::array<std::uint8_t, 6> mts360_spi_transfer(std::uint16_t word);
+std::array<std::uint8_t, 4> mts360_spi_answer(std::uint16_t word);
 
 class EncoderModel {
  public:

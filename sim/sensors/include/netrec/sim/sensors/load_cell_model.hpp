@@ -2,8 +2,10 @@
 //
 // out_mvpv = offset + drift * t + S * x + nl(x), x = T / capacity, nl(x) = 4 * NL * S * x (1 - x)
 // (a parabola peaking at NL of full scale at half capacity, zero at 0 and FS); compression is
-// not modelled (a wire never pushes, T >= 0 is clamped). ADC: code = round((out_V/V * gain /
-// 0.5 + noise) * 2^(bits-1)), ratiometric (Vref = excitation), saturating at the rails.
+// not modelled (a wire never pushes, T >= 0 is clamped). ADC (TI ADS1220 of the sensor node,
+// ratiometric: Vref = excitation, FS = +-Vref/gain): code = round((out_mV/V / 1000 + noise) *
+// gain * 2^(bits-1)), saturating at the rails; the same scale as drivers/tension's
+// code_to_mv_per_v() and fw::HostNode::set_bridge_mv_per_v().
 // Pure: state = the drift clock only; noise from the Rng passed in at construction.
 #pragma once
 

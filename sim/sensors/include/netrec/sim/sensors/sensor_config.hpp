@@ -1,6 +1,6 @@
 // Configuration of the simulated sensors (the [sensors] table of a scenario; docs/SIMULATOR.md).
 //
-// Plain values, defaults = the hardware of the paper's §VI (Futek LSB200-class load cell on a
+// Plain values, defaults = the hardware of the paper's §VI (Futek LSB200-class load cell on the
 // 24-bit bridge ADC, two PIHER MTS-360 encoders in a gimbal, u-blox M8T + RTKLIB RTK, the
 // multirotor autopilot's attitude estimate). Config only: the models keep their state apart.
 #pragma once
@@ -19,16 +19,17 @@ struct LoadCellConfig {
   double nonlinearity_fs = 0.0015;    // max deviation from the straight line, fraction of FS
                                       // (parabolic, zero at 0 and at capacity)
   double drift_mvpv_per_s = 1e-6;     // zero drift (thermal creep), mV/V per second
-  double noise_nv_rms = 44.0;         // ADC input-referred noise at the rate (ADS1232 80 SPS)
+  double noise_nv_rms = 700.0;        // ADC input-referred noise (ADS1220 turbo 2000 SPS, gain 128)
   double excitation_v = 5.0;          // bridge excitation = ADC reference (ratiometric)
-  double adc_gain = 128.0;            // PGA gain; full scale = ±0.5 Vref / gain
-  double rate_sps = 80.0;             // conversion rate
+  double adc_gain = 128.0;            // PGA gain; full scale = +-Vref / gain (ADS1220)
+  double rate_sps = 2000.0;           // conversion rate (node firmware: ADS1220 turbo); at most one
+                                      // conversion per physics step is emitted
   int adc_bits = 24;                  // two's complement, saturates at ±(2^(bits-1) - 1)
 };
 
 struct EncoderConfig {
   bool enabled = true;
-  double rate_hz = 500.0;             // SPI polling rate of the firmware (MLX90316 fast ~1.6 kHz max)
+  double rate_hz = 250.0;             // SPI polling rate of the node firmware (encoder_period 4 ms)
   double noise_deg = 0.03;            // 1-sigma angle noise before quantization
   int resolution_bits = 14;           // angle field width of the SPI word
   double field_error_probability = 0.0;  // per sample: the chip reports an error frame

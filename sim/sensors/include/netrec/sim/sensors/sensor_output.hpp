@@ -13,7 +13,7 @@
 namespace netrec::sim {
 
 // One conversion of the load-cell bridge ADC (24-bit two's complement, MSB first as the
-// ADS1232 / HX711 clock it out on DOUT).
+// ADS1220 clocks it out after DRDY; feed `code` to fw::HostNode::set_bridge_code()).
 struct AdcConversion {
   double t_s = 0.0;
   int wire = 0;
@@ -31,8 +31,9 @@ struct EncoderSpiResponse {
   double t_s = 0.0;
   int wire = 0;
   int encoder = 0;                       // 0 = a1 (phi axis), 1 = a2 (theta axis)
-  std::array<std::uint8_t, 6> rx{};      // full 6-byte transfer: rx[0..1] during AA FF (0xFF),
-                                         // rx[2..3] word BE, rx[4..5] complement
+  std::array<std::uint8_t, 4> rx{};      // answer to the four 0xFF bytes clocked after AA FF:
+                                         // word big-endian, then its complement (feed it to
+                                         // fw::HostNode::set_encoder_response / mts360_decode)
   std::uint16_t word = 0;
   double true_angle_deg = 0.0;           // truth, for scoring only
 };
