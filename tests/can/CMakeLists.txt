@@ -35,3 +35,17 @@ netrec_add_fuzzer(NAME fuzz_can_frame_decoder SOURCES fuzz_can_frame_decoder.cpp
 target_compile_definitions(fuzz_can_frame_decoder PRIVATE NETREC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 netrec_add_gtest(NAME test_netrec_log SOURCES test_netrec_log.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_netrec_log netrec-log)
+
+# SocketCAN against a real kernel (label vm): through scripts/vcan-vm (direct on a CAN-capable
+# host, else a qemu guest; exit 77 = cannot run here -> skipped). Same invocation as tests/vm.
+add_executable(test_can_socketcan_vcan test_socketcan_vcan.cpp)
+target_link_libraries(test_can_socketcan_vcan PRIVATE netrec_can GTest::gtest GTest::gtest_main netrec_options)
+set_target_properties(test_can_socketcan_vcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+if(EXISTS ${CMAKE_SOURCE_DIR}/scripts/vcan-vm)
+  add_test(NAME test_can_socketcan_vcan
+           COMMAND ${CMAKE_SOURCE_DIR}/scripts/vcan-vm --skip-code 77 --cache ${CMAKE_BINARY_DIR}/vm
+                   --work ${CMAKE_BINARY_DIR} --cpus 2 --timeout 80 -- $<TARGET_FILE:test_can_socketcan_vcan>
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(test_can_socketcan_vcan PROPERTIES LABELS vm TIMEOUT 90 SKIP_RETURN_CODE 77 PROCESSORS 2
+                       SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+endif()
