@@ -69,6 +69,13 @@ TEST(Dbc, ErrorsNameTheLine) {
   EXPECT_NE(err.find("SG_"), std::string::npos);
   EXPECT_FALSE(DbcDatabase::parse("BO_ 1 A: 8 X\nBO_ 1 B: 8 X\n", "t.dbc", err));
   EXPECT_NE(err.find("duplicate"), std::string::npos);
+  EXPECT_FALSE(DbcDatabase::parse("BO_ 1 A: 8 X\n SG_ S : 7|12@0+ (1,0) [0|1] \"\" X\n SG_ T : 12|1@1+ (1,0) [0|1] \"\" X\n",
+                                  "t.dbc", err));
+  EXPECT_NE(err.find("S and T overlap"), std::string::npos) << err;  // Motorola 7|12 covers byte 1 bits 4..7
+  EXPECT_TRUE(DbcDatabase::parse("BO_ 1 A: 8 X\n SG_ M M : 0|4@1+ (1,0) [0|1] \"\" X\n SG_ P m0 : 8|8@1+ (1,0) [0|1] \"\" X\n"
+                                 " SG_ Q m1 : 8|8@1+ (1,0) [0|1] \"\" X\n",
+                                 "t.dbc", err))
+      << err;  // different multiplexer values may share bits
   EXPECT_FALSE(DbcDatabase::parse("CM_ \"never closed\n", "t.dbc", err));
   EXPECT_NE(err.find("unterminated"), std::string::npos);
 }

@@ -1,5 +1,6 @@
 #include "netrec/can/dbc.h"
 
+#include <bitset>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -210,6 +211,30 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
       continue;
     }
     // VERSION, NS_ (and its indented keyword list), BS_, BU_, BA_DEF_, BA_, VAL_TABLE_, SIG_VALTYPE_...
+  }
+  // Overlapping signals are a database error (cantools rejects them too), except signals of
+  // different multiplexer values, which share bits by design.
+  for (const auto& msg : db.messages_) {
+    std::vector<std::bitset<512>> bits(msg.signals.size());
+    for (size_t i = 0; i < msg.signals.size(); ++i) {
+      DbcSignal probe = msg.signals[i];
+      for (uint32_t b = 0; b < probe.length; ++b) {
+        uint8_t d[64] = {};
+        dbc_insert_raw(d, msg.dlc, probe, 1ull << b);
+        for (size_t k = 0; k < msg.dlc * 8u; ++k)
+          if ((d[k / 8] >> (k % 8)) & 1u) bits[i].set(k);
+      }
+    }
+    for (size_t i = 0; i < msg.signals.size(); ++i)
+      for (size_t j = i + 1; j < msg.signals.size(); ++j) {
+        const auto& a = msg.signals[i];
+        const auto& b = msg.signals[j];
+        if (a.multiplexer_value && b.multiplexer_value && *a.multiplexer_value != *b.multiplexer_value) continue;
+        if ((bits[i] & bits[j]).any()) {
+          error = src + ": message " + msg.name + ": signals " + a.name + " and " + b.name + " overlap";
+          return std::nullopt;
+        }
+      }
   }
   return db;
 }
