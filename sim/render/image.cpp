@@ -1,6 +1,7 @@
 #include "image.h"
 
 #include <png.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -35,7 +36,7 @@ void on_png_warning(png_structp, png_const_charp) {}
 
 // The libpng calls live in plain functions whose frames hold no C++ objects, because libpng
 // reports errors by longjmp (which would skip destructors and clobber locals).
-bool encode_raw(const Image* image, int level, png_const_bytep* rows, WriteCtx* ctx, ErrorSink* sink) {
+bool encode_raw(const Image* image, int level, bool rle, png_const_bytep* rows, WriteCtx* ctx, ErrorSink* sink) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, sink, on_png_error, on_png_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -47,6 +48,7 @@ bool encode_raw(const Image* image, int level, png_const_bytep* rows, WriteCtx* 
   png_set_IHDR(png, info, static_cast<png_uint_32>(image->width), static_cast<png_uint_32>(image->height), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, level);
+  if (rle) png_set_compression_strategy(png, Z_RLE);
   // Large flat areas: the "up" filter alone is as small as adaptive filtering here and cheaper.
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_write_info(png, info);
@@ -122,7 +124,7 @@ std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& optio
   for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = image.at(0, y);
   WriteCtx ctx{&out};
   ErrorSink sink;
-  if (!encode_raw(&image, std::clamp(options.compression_level, 0, 9), rows.data(), &ctx, &sink)) {
+  if (!encode_raw(&image, std::clamp(options.compression_level, 0, 9), options.rle, rows.data(), &ctx, &sink)) {
     throw std::runtime_error(std::string("encode_png: libpng: ") + sink.message);
   }
   return out;

@@ -21,10 +21,14 @@ struct Image {
   }
 };
 
-// zlib level 0..9. Level 1 with the "up" filter is the default: ~4x faster than level 6 at
-// ~1.3x the size for these mostly flat images (docs/PERFORMANCE.md, bench_render).
+// zlib level 0..9 with the "up" filter. Level 3 is the default: per 1280x720 snapshot it costs
+// the same instructions as level 1 (84 M, callgrind) and gives 21 % smaller files (53 KB), while
+// level 6 costs 2.3x and level 9 10.6x for 27-43 % less (docs/PERFORMANCE.md, bench_render).
 struct PngOptions {
-  int compression_level = 1;
+  int compression_level = 3;
+  // zlib Z_RLE strategy: measured 10 % more instructions and 47 % larger files here; kept as an
+  // option for images with long flat runs.
+  bool rle = false;
 };
 
 // Throws std::runtime_error naming the path when the file cannot be written.
