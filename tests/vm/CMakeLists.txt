@@ -61,3 +61,8 @@ if(TARGET netrec_can)
   # netrec's SocketCAN backend: send/receive, options, filters, timestamps, error frames, FD, drops.
   netrec_vm_test(NAME test_vm_socketcan SOURCES test_vm_socketcan.cpp LIBS netrec_can TIMEOUT 90)
 endif()
+
+if(TARGET netrec_can)
+  # can-utils as peers: our recorder == candump -L beside it; our logs replay with canplayer.
+  netrec_vm_test(NAME test_vm_canutils SOURCES test_vm_canutils.cpp LIBS netrec_can TIMEOUT 120)
+endif()
