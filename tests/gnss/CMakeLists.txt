@@ -11,3 +11,8 @@ netrec_add_gtest(NAME test_rtklib_tools SOURCES test_rtklib_tools.cpp LIBS netre
 netrec_add_fuzzer(NAME fuzz_gnss_ubx SOURCES fuzz_ubx.cpp LIBS netrec_gnss CORPUS ${NETREC_TEST_DATA}/ubx)
 netrec_add_fuzzer(NAME fuzz_gnss_nmea SOURCES fuzz_nmea.cpp LIBS netrec_gnss CORPUS ${NETREC_TEST_DATA}/nmea)
 netrec_add_fuzzer(NAME fuzz_gnss_rtklib SOURCES fuzz_rtklib.cpp LIBS netrec_gnss CORPUS ${NETREC_TEST_DATA}/rtklib)
+netrec_add_gtest(NAME test_netrec_log_gnss SOURCES test_netrec_log_gnss.cpp LIBS netrec_gnss LABELS integration TIMEOUT 60)
+if(TARGET netrec-log)
+  add_dependencies(test_netrec_log_gnss netrec-log)
+endif()
+netrec_add_gtest(NAME test_byte_sources SOURCES test_byte_sources.cpp LIBS netrec_bytestream LABELS unit)
