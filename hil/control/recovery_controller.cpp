@@ -14,20 +14,6 @@
 
 namespace netrec::control {
 
-const char* to_string(SupervisorState s) {
-  switch (s) {
-    case SupervisorState::INIT: return "INIT";
-    case SupervisorState::STANDBY: return "STANDBY";
-    case SupervisorState::APPROACH: return "APPROACH";
-    case SupervisorState::START: return "START";
-    case SupervisorState::CATCH: return "CATCH";
-    case SupervisorState::END: return "END";
-    case SupervisorState::ABORT: return "ABORT";
-    case SupervisorState::STOP: return "STOP";
-  }
-  return "?";
-}
-
 namespace {
 
 std::string fmt_s(double v) {

@@ -7,6 +7,9 @@
 // randomness, no unordered containers).
 // Threading: one RecoveryController is used by one thread; distinct instances are independent.
 //
+// v_d' of eq. 8 is the along-track profile's acceleration; the cross-track PID output is not
+// differentiated (its v_d' contribution is taken as 0: the velocity loop absorbs it).
+//
 // Frames and units: {n} is local NED in metres at the scenario origin; {p} is the virtual
 // runway's path frame (see controller_config.h). Forces in newtons, speeds in m/s.
 #pragma once

@@ -20,6 +20,20 @@ std::string format(const char* fmt, ...) {
 
 }  // namespace
 
+const char* to_string(SupervisorState s) {
+  switch (s) {
+    case SupervisorState::INIT: return "INIT";
+    case SupervisorState::STANDBY: return "STANDBY";
+    case SupervisorState::APPROACH: return "APPROACH";
+    case SupervisorState::START: return "START";
+    case SupervisorState::CATCH: return "CATCH";
+    case SupervisorState::END: return "END";
+    case SupervisorState::ABORT: return "ABORT";
+    case SupervisorState::STOP: return "STOP";
+  }
+  return "?";
+}
+
 double projected_min_distance_m(const Eigen::Vector3d& r, const Eigen::Vector3d& w, double horizon_s) {
   const double ww = w.squaredNorm();
   double t = ww > 0.0 ? -r.dot(w) / ww : 0.0;

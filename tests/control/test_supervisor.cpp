@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <limits>
+#include <ostream>
 
 #include "control/supervisor.h"
 
@@ -87,6 +88,8 @@ struct Row {
   const char* reason;  // substring of the transition's reason ("" for no transition)
   int attempt;
 };
+
+void PrintTo(const Row& r, std::ostream* os) { *os << r.name; }
 
 const char* kRtkFloat = "aircraft GNSS not RTK fixed: quality 3 (RTK float)";
 
