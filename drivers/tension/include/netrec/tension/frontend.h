@@ -112,7 +112,7 @@ class TensionFrontend {
   NodeHealth health_;
   std::optional<TareAck> ack_;
   // tension
-  bool have_tension_ = false, new_sample_ = false, gap_pending_ = false;
+  bool have_tension_ = false, new_sample_ = false;
   int64_t tension_rx_us_ = 0, tension_t_us_ = 0, tension_seq_unwrapped_ = 0;
   uint8_t last_tension_seq_ = 0;
   ForceReading force_{};
