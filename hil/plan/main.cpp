@@ -129,7 +129,9 @@ int main(int argc, char** argv) {
         doc = toml::parse_file(scenario);
       } catch (const toml::parse_error& e) {
         std::ostringstream os;
-        os << scenario << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+        os << scenario << ":";
+        if (e.source().begin.line > 0) os << e.source().begin.line << ":" << e.source().begin.column << ":";
+        os << " " << e.description();
         throw UsageError(os.str());
       }
       const auto cfg = netrec::control::parse_controller_config(doc);
@@ -223,7 +225,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "netrec-plan: %s\n", e.what());
     return 2;
   } catch (const netrec::control::ConfigError& e) {
-    std::fprintf(stderr, "netrec-plan: %s: %s\n", scenario.c_str(), e.what());
+    // Errors with a line already start with the file name (toml++ records the source path).
+    const std::string what = e.what();
+    if (what.rfind(scenario, 0) == 0) {
+      std::fprintf(stderr, "netrec-plan: %s\n", what.c_str());
+    } else {
+      std::fprintf(stderr, "netrec-plan: %s: %s\n", scenario.c_str(), what.c_str());
+    }
     return 2;
   }
 }

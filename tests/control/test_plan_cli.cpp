@@ -75,6 +75,24 @@ TEST(PlanCli, StartPoint) {
   EXPECT_TRUE(j["feasible"].get<bool>());
 }
 
+TEST(PlanCli, ScenarioDefaults) {
+  if (std::getenv("NETREC_BIN") == nullptr) GTEST_SKIP() << "NETREC_BIN not set";
+  const std::string dir = std::string(NETREC_SOURCE_DIR) + "/tests/control/corpus/config/";
+  // paper.toml: T = 12, D = 40, 7 m/s, rc = 0, 15 m/s -> r0 = -180, net start -40.
+  const CliResult r = run("--scenario " + dir + "paper.toml --json");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["r0"].get<double>(), -180.0, 1e-12);
+  EXPECT_NEAR(j["net_start"].get<double>(), -40.0, 1e-12);
+  EXPECT_NEAR(j["end"]["p"].get<double>(), 40.0, 1e-12);
+  // An explicit option wins over the scenario.
+  const auto k = nlohmann::json::parse(run("--scenario " + dir + "paper.toml --catch-point 50 --json").out);
+  EXPECT_NEAR(k["r0"].get<double>(), -130.0, 1e-12);
+  // A bad scenario is an input error.
+  EXPECT_EQ(run("--scenario " + dir + "unknown_key.toml --json").rc, 2);
+  EXPECT_EQ(run("--scenario /nonexistent.toml").rc, 2);
+}
+
 TEST(PlanCli, ExitCodes) {
   if (std::getenv("NETREC_BIN") == nullptr) GTEST_SKIP() << "NETREC_BIN not set";
   EXPECT_EQ(run("--help").rc, 0);
