@@ -26,7 +26,7 @@ void GnssModel::update(double t_s, const std::array<double, 3>& ant, const std::
   if (cfg_.rate_hz > 0 && t_s + 1e-9 >= static_cast<double>(epochs_done_) / cfg_.rate_hz) {
     const double dt = 1.0 / cfg_.rate_hz;
     while (static_cast<double>(epochs_done_) / cfg_.rate_hz <= t_s + 1e-9) ++epochs_done_;
-    if (epochs_done_ > 1) step_quality(dt);
+    if (epochs_done_ > 2) step_quality(dt);
     const double a = cfg_.noise_correlation_s > 0 ? std::exp(-dt / cfg_.noise_correlation_s) : 0.0;
     const double b = std::sqrt(1.0 - a * a);
     for (auto& e : err_m_) e = a * e + b * rng_.normal();

@@ -29,9 +29,9 @@ Pacer::Pacer(Clock& clock, double period_s, double speed, int max_catch_up_perio
 double Pacer::wait_next() {
   const double now = clock_.now_s();
   if (start_s_ < 0) {
-    // First call: start the schedule here; the first iteration's work is not measured.
+    // First call: the schedule starts now (returns at once); its work is not measured.
     start_s_ = now;
-    next_deadline_s_ = now + period_wall_s_;
+    next_deadline_s_ = now;
     last_wake_s_ = now;
   } else {
     max_work_s_ = std::max(max_work_s_, now - last_wake_s_);

@@ -27,7 +27,7 @@ class AttitudeModel {
   AttitudeReportConfig cfg_;
   Rng rng_;
   int vehicle_;
-  std::uint64_t samples_ = 0;  // sample k is due at k / rate_hz (no accumulated rounding)
+  std::uint64_t samples_ = 1;  // sample k (k >= 1) is due at k / rate_hz (no accumulated rounding)
   std::deque<AttitudeReport> pending_;
 };
 

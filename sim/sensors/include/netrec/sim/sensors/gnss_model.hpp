@@ -63,7 +63,7 @@ class GnssModel {
   Rng rng_;
   int vehicle_;
   GnssEncoder encoder_;
-  std::uint64_t epochs_done_ = 0;  // epoch k is due at k / rate_hz
+  std::uint64_t epochs_done_ = 1;  // epoch k (k >= 1) is due at k / rate_hz
   double last_epoch_s_ = 0.0;
   int quality_;
   std::array<double, 3> err_m_{};

@@ -1,0 +1,130 @@
+// parse_sim_config: empty = paper defaults, every table read, errors name file:line table.key.
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "netrec/sim/sim_config.hpp"
+
+using namespace netrec::sim;
+
+namespace {
+SimConfig parse(const std::string& text) { return parse_sim_config(toml::parse(std::string_view(text), std::string_view("scenario.toml"))); }
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SimConfig, EmptyFileIsThePaperScenario) {
+  const SimConfig c = parse("");
+  EXPECT_DOUBLE_EQ(c.multirotor.mass_kg, 6.0);              // §V m_1,2
+  EXPECT_DOUBLE_EQ(c.aircraft.mass_kg, 3.0);                // §V m_f
+  EXPECT_DOUBLE_EQ(c.aircraft.speed_mps, 15.0);             // §V
+  EXPECT_DOUBLE_EQ(c.net.width_m, 5.0);
+  EXPECT_DOUBLE_EQ(c.net.height_m, 3.0);
+  EXPECT_NEAR(c.net_mass_kg(), 0.675, 1e-12);               // 5 x 3 m at 45 g/m^2
+  EXPECT_DOUBLE_EQ(c.wires.attach_below_cog_m, 0.10);
+  EXPECT_DOUBLE_EQ(c.multirotor.motor_to_motor_m, 1.0);
+  EXPECT_DOUBLE_EQ(c.world.gravity_mps2, 9.81);
+  // Hover at half the available thrust, load share included.
+  EXPECT_NEAR(c.max_thrust_n(), 2.0 * (6.0 + 0.3375) * 9.81, 1e-9);
+}
+
+TEST(SimConfig, ReadsEveryTable) {
+  const SimConfig c = parse(R"(
+[world]
+physics_rate_hz = 2000
+origin_lat_deg = 10.5
+[multirotor]
+mass_kg = 5
+start_ned_m_1 = [0, 3, -25]
+[net]
+model = "rigid"
+nodes_across = 15
+nodes_down = 9
+[wires]
+stiffness_npm = 5000
+[aircraft]
+speed_mps = 14
+enabled = false
+[hooks]
+points_body_m = [[0.4, 0, 0], [0.2, 0.3, 0]]
+break_force_n = 150
+[wind]
+steady_ned_mps = [-5, 0, 0]
+turbulence_w20_mps = 7.5
+[sensors.load_cell]
+rate_sps = 1000
+[sensors.encoder]
+field_error_probability = 0.01
+a1_sign = 1
+[sensors.gnss]
+format = "both"
+mean_fixed_s = 30
+[sensors.attitude]
+rate_hz = 25
+)");
+  EXPECT_EQ(c.world.physics_rate_hz, 2000);
+  EXPECT_EQ(c.world.origin.lat_deg, 10.5);
+  EXPECT_EQ(c.multirotor.mass_kg, 5);
+  EXPECT_EQ(c.multirotor.start_ned_m_1[2], -25);
+  EXPECT_EQ(c.net.model, NetModel::kRigid);
+  EXPECT_EQ(c.net.nodes_across, 15);
+  EXPECT_EQ(c.wires.stiffness_npm, 5000);
+  EXPECT_FALSE(c.aircraft.enabled);
+  ASSERT_EQ(c.hooks.points_body_m.size(), 2u);
+  EXPECT_EQ(c.hooks.points_body_m[1][1], 0.3);
+  EXPECT_EQ(c.hooks.break_force_n, 150);
+  EXPECT_EQ(c.wind.steady_ned_mps[0], -5);
+  EXPECT_EQ(c.wind.turbulence_w20_mps, 7.5);
+  EXPECT_EQ(c.sensors.load_cell.rate_sps, 1000);
+  EXPECT_EQ(c.sensors.encoder.field_error_probability, 0.01);
+  EXPECT_EQ(c.sensors.encoder.a1_sign, 1.0);
+  EXPECT_EQ(c.sensors.gnss.format, GnssOutputFormat::kBoth);
+  EXPECT_EQ(c.sensors.gnss.mean_fixed_s, 30);
+  EXPECT_EQ(c.sensors.attitude.rate_hz, 25);
+  EXPECT_EQ(c.net.nodes_down, 9);
+}
+
+TEST(SimConfig, IgnoresOtherTopLevelTables) {
+  // [controller], [run] ... belong to hil/; the simulator reads only its own tables.
+  EXPECT_NO_THROW(parse("[controller]\nkp = 3\n[run]\nduration_s = 10\n"));
+}
+
+TEST(SimConfig, UnknownKeyIsNamedWithFileAndLine) {
+  const std::string e = error_of("[net]\nnodes_across = 11\nnodes_acros = 5\n");
+  EXPECT_NE(e.find("scenario.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("net.nodes_acros"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(SimConfig, UnknownKeyInSensorSubtable) {
+  const std::string e = error_of("[sensors.gnss]\nrate = 5\n");
+  EXPECT_NE(e.find("sensors.gnss.rate"), std::string::npos) << e;
+  const std::string e2 = error_of("[sensors]\nbarometer = 1\n");
+  EXPECT_NE(e2.find("sensors.barometer"), std::string::npos) << e2;
+}
+
+TEST(SimConfig, WrongTypesAndRanges) {
+  EXPECT_NE(error_of("[net]\nnodes_across = \"many\"\n").find("net.nodes_across: expected an integer"), std::string::npos);
+  EXPECT_NE(error_of("[net]\nnodes_across = 2\n").find("net.nodes_across: 2 out of range"), std::string::npos);
+  EXPECT_NE(error_of("[world]\nphysics_rate_hz = 5\n").find("world.physics_rate_hz"), std::string::npos);
+  EXPECT_NE(error_of("[wind]\nsteady_ned_mps = [1, 2]\n").find("wind.steady_ned_mps: expected an array of 3"), std::string::npos);
+  EXPECT_NE(error_of("[wind]\nsteady_ned_mps = [1, \"x\", 2]\n").find("element 1 is not a number"), std::string::npos);
+  EXPECT_NE(error_of("[net]\nmodel = \"jelly\"\n").find("\"jelly\" is not one of \"soft\", \"rigid\""), std::string::npos);
+  EXPECT_NE(error_of("[aircraft]\nenabled = 1\n").find("aircraft.enabled: expected true or false"), std::string::npos);
+  EXPECT_NE(error_of("net = 3\n").find("net: expected a table"), std::string::npos);
+  EXPECT_NE(error_of("[sensors.encoder]\na2_sign = 0.5\n").find("sensors.encoder.a2_sign: must be 1 or -1"), std::string::npos);
+  EXPECT_NE(error_of("[multirotor]\nthrust_to_hover_ratio = 1.0\n").find("multirotor.thrust_to_hover_ratio"), std::string::npos);
+  EXPECT_NE(error_of("[multirotor]\nstart_ned_m_1 = [0, 0, -20]\nstart_ned_m_2 = [0, 0, -20]\n").find("0.5 m apart"),
+            std::string::npos);
+}
+
+TEST(SimConfig, IntegersAcceptedWhereFloatsExpected) {
+  const SimConfig c = parse("[aircraft]\nspeed_mps = 12\n");
+  EXPECT_EQ(c.aircraft.speed_mps, 12.0);
+}

@@ -1,0 +1,305 @@
+// The Bullet world against the paper's physics (§IV-V): hover tension, steady tension after the
+// catch (Fig. 10), impact momentum (eq. 21-26), robustness sweep, lockstep determinism.
+// Multirotors are flown by the TEST FIXTURE in catch_fixture.hpp, not the real controller.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "catch_fixture.hpp"
+#include "netrec/sim/world.hpp"
+
+#ifdef NETREC_SIM_HAVE_SCENE
+#include "netrec/sim/scene_export.hpp"
+#include "render/scene.h"
+#endif
+
+using namespace netrec::sim;
+
+namespace {
+
+constexpr int kControlDivider = 10;  // fixture at 100 Hz on the 1 kHz physics
+
+struct Mean {
+  double sum = 0;
+  int n = 0;
+  void add(double v) { sum += v, ++n; }
+  double value() const { return n ? sum / n : 0.0; }
+};
+
+double vertical_n(const WireTruth& w) { return w.force_ned_n[2]; }  // the wire pulls down (+z, NED)
+
+void run(World& w, test::TestFormationController& ctl, double until_s, bool hover = false) {
+  int k = 0;
+  while (w.time_s() < until_s - 1e-9) {
+    if (k++ % kControlDivider == 0) ctl.update(w, hover);
+    w.step();
+  }
+}
+
+struct CatchResult {
+  bool caught = false;
+  int hooks = 0;
+  double steady_vertical_n[2] = {0, 0};
+  double v_common_pred_mps = 0;   // eq. 23 from the state just before the first hook
+  double v_common_sim_mps = 0;    // aircraft + net CoM when their relative speed first < 0.5 m/s
+  double impact_duration_s = 0;
+  double avg_impact_force_n = 0;  // eq. 26 with the measured duration
+  double peak_impact_force_n = 0; // aircraft deceleration force, 10 ms windows
+  double peak_tension_n = 0;
+  bool finite = true;
+};
+
+CatchResult fly_catch(SimConfig cfg, std::uint64_t seed, double t_end_s, double max_impact_s = 1.0) {
+  World w(cfg, seed);
+  test::TestFormationController ctl(cfg, 1.0, 6.0);
+  CatchResult r;
+  const double mf = cfg.aircraft.mass_kg, mn = cfg.net_mass_kg();
+  Vec3 p_before{};
+  double v_before_f = 0, v_before_n = 0;
+  bool have_before = false, have_common = false;
+  double t_hook = -1;
+  std::vector<double> vf_hist;  // aircraft along-track velocity after the hook, every step
+  Mean vert[2];
+  int k = 0;
+  while (w.time_s() < t_end_s - 1e-9) {
+    if (k++ % kControlDivider == 0) ctl.update(w);
+    const Truth before = w.truth();
+    w.step();
+    const Truth& t = w.truth();
+    r.finite &= t.finite;
+    r.peak_tension_n = std::max({r.peak_tension_n, t.wires[0].tension_n, t.wires[1].tension_n});
+    if (!have_before && t.first_hook_t_s >= 0) {
+      // State of the step before the first hook engaged: the "minus" side of eq. 21.
+      have_before = true;
+      t_hook = t.first_hook_t_s;
+      v_before_f = before.aircraft.velocity_ned_mps[0];
+      v_before_n = before.net_velocity_ned_mps[0];
+      p_before = w.aircraft_net_momentum();
+      r.v_common_pred_mps = (mf * v_before_f + mn * v_before_n) / (mf + mn);
+    }
+    if (have_before && !have_common) {
+      vf_hist.push_back(t.aircraft.velocity_ned_mps[0]);
+      const double rel = t.aircraft.velocity_ned_mps[0] - t.net_velocity_ned_mps[0];
+      if (std::abs(rel) < 0.5 || t.t_s - t_hook >= max_impact_s - 1e-9) {
+        have_common = true;
+        r.impact_duration_s = t.t_s - t_hook;
+        r.v_common_sim_mps = (mf * t.aircraft.velocity_ned_mps[0] + mn * t.net_velocity_ned_mps[0]) / (mf + mn);
+        r.avg_impact_force_n = mf * (v_before_f - r.v_common_sim_mps) / std::max(r.impact_duration_s, 1e-3);
+        for (std::size_t i = 10; i < vf_hist.size(); ++i)
+          r.peak_impact_force_n = std::max(r.peak_impact_force_n, mf * (vf_hist[i - 10] - vf_hist[i]) / 0.010);
+      }
+    }
+    if (t.t_s > t_end_s - 5.0)
+      for (int i = 0; i < 2; ++i) vert[i].add(vertical_n(t.wires[i]));
+  }
+  (void)p_before;
+  r.caught = w.truth().state == CatchState::kCaught;
+  r.hooks = w.truth().hooks_engaged;
+  for (int i = 0; i < 2; ++i) r.steady_vertical_n[i] = vert[i].value();
+  return r;
+}
+
+}  // namespace
+
+TEST(SimWorld, HoverTensionIsHalfTheNetWeightPerWire) {
+  SimConfig cfg;
+  cfg.aircraft.enabled = false;
+  World w(cfg, 1);
+  test::TestFormationController ctl(cfg);
+  run(w, ctl, 12.0, true);
+  Mean v[2];
+  while (w.time_s() < 15.0) {
+    ctl.update(w, true);
+    for (int j = 0; j < kControlDivider; ++j) {
+      w.step();
+      for (int i = 0; i < 2; ++i) v[i].add(vertical_n(w.truth().wires[i]));
+    }
+  }
+  const double expect = 0.5 * cfg.net_mass_kg() * cfg.world.gravity_mps2;  // 3.311 N
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(v[i].value(), expect, 0.01 * expect) << "wire " << i;
+    RecordProperty("hover_vertical_tension_n_wire" + std::to_string(i), std::to_string(v[i].value()));
+  }
+  // Multirotors hold their position with the load (thrust within the limits).
+  EXPECT_NEAR(w.truth().multirotors[0].position_ned_m[2], cfg.multirotor.start_ned_m_1[2], 0.05);
+}
+
+TEST(SimWorld, SoftNetCatchSteadyTensionAndMomentum) {
+  SimConfig cfg;  // the paper's scenario
+  const CatchResult r = fly_catch(cfg, 1, 40.0);
+  ASSERT_TRUE(r.finite);
+  ASSERT_TRUE(r.caught) << "hooks " << r.hooks;
+  EXPECT_GE(r.hooks, 3);
+  // Fig. 10: steady vertical tension = 1/2 (m_net + m_f) g = 18.03 N.
+  const double expect = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * cfg.world.gravity_mps2;
+  const double mean = 0.5 * (r.steady_vertical_n[0] + r.steady_vertical_n[1]);
+  EXPECT_NEAR(mean, expect, 0.03 * expect);
+  // Per wire: the share depends on where across the net the aircraft ends up (lateral CoM).
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(r.steady_vertical_n[i], expect, 0.10 * expect) << "wire " << i;
+  // Eq. 21-23: perfectly inelastic common velocity.
+  EXPECT_NEAR(r.v_common_sim_mps, r.v_common_pred_mps, 0.10 * r.v_common_pred_mps);
+  EXPECT_GT(r.avg_impact_force_n, 0.0);
+  std::printf("soft net: v+ eq.23 %.2f m/s, sim %.2f m/s, impact %.3f s, avg force (eq. 26) %.1f N, peak %.1f N, "
+              "peak wire tension %.1f N, steady vertical %.2f / %.2f N (expect %.2f), hooks %d\n",
+              r.v_common_pred_mps, r.v_common_sim_mps, r.impact_duration_s, r.avg_impact_force_n,
+              r.peak_impact_force_n, r.peak_tension_n, r.steady_vertical_n[0], r.steady_vertical_n[1], expect, r.hooks);
+  RecordProperty("impact_avg_force_n", std::to_string(r.avg_impact_force_n));
+  RecordProperty("impact_peak_force_n", std::to_string(r.peak_impact_force_n));
+}
+
+TEST(SimWorld, RigidNetCatchIsPerfectlyInelastic) {
+  SimConfig cfg;
+  cfg.net.model = NetModel::kRigid;
+  // Welded at the first contact (the paper's rigid net and inelastic impact): the pair's common
+  // velocity 20 ms later (before the wires have taken a noticeable impulse) is eq. 23's.
+  const CatchResult r = fly_catch(cfg, 1, 40.0, 0.02);
+  ASSERT_TRUE(r.finite);
+  ASSERT_TRUE(r.caught);
+  EXPECT_NEAR(r.v_common_sim_mps, r.v_common_pred_mps, 0.03 * r.v_common_pred_mps);
+  const double expect = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * cfg.world.gravity_mps2;
+  EXPECT_NEAR(0.5 * (r.steady_vertical_n[0] + r.steady_vertical_n[1]), expect, 0.03 * expect);
+  std::printf("rigid net: v+ eq.23 %.2f m/s, sim %.2f m/s, impact %.3f s, avg force %.1f N, peak %.1f N, peak wire %.1f N\n",
+              r.v_common_pred_mps, r.v_common_sim_mps, r.impact_duration_s, r.avg_impact_force_n, r.peak_impact_force_n,
+              r.peak_tension_n);
+}
+
+TEST(SimWorld, MissIsDetected) {
+  SimConfig cfg;
+  cfg.aircraft.start_ned_m[2] -= 6.0;  // 6 m above the net centre: passes over the top edge
+  World w(cfg, 1);
+  test::TestFormationController ctl(cfg);
+  run(w, ctl, 16.0);
+  EXPECT_EQ(w.truth().state, CatchState::kMissed);
+  EXPECT_EQ(w.truth().hooks_engaged, 0);
+}
+
+TEST(SimWorld, LockstepIsBitIdentical) {
+  SimConfig cfg;
+  cfg.wind.steady_ned_mps = {-3, 1, 0};
+  cfg.wind.turbulence_w20_mps = 8;
+  cfg.sensors.gnss.format = GnssOutputFormat::kBoth;
+  auto record = [&](std::uint64_t seed, std::vector<double>& truth, std::vector<std::uint8_t>& bytes) {
+    World w(cfg, seed);
+    test::TestFormationController ctl(cfg);
+    int k = 0;
+    while (w.time_s() < 14.0) {
+      if (k++ % kControlDivider == 0) ctl.update(w);
+      w.step(0.001);
+      const Truth& t = w.truth();
+      for (int i = 0; i < 2; ++i) {
+        truth.insert(truth.end(), t.multirotors[i].position_ned_m.begin(), t.multirotors[i].position_ned_m.end());
+        truth.push_back(t.wires[i].tension_n);
+      }
+      truth.insert(truth.end(), t.aircraft.velocity_ned_mps.begin(), t.aircraft.velocity_ned_mps.end());
+      truth.insert(truth.end(), t.net_centroid_ned_m.begin(), t.net_centroid_ned_m.end());
+      SensorBatch b = w.take_sensor_output();
+      for (const auto& a : b.adc) bytes.insert(bytes.end(), a.bytes.begin(), a.bytes.end());
+      for (const auto& s : b.spi) bytes.insert(bytes.end(), s.rx.begin(), s.rx.end());
+      for (const auto& g : b.gnss) bytes.insert(bytes.end(), g.bytes.begin(), g.bytes.end());
+      for (const auto& a : b.attitude) {
+        std::uint8_t raw[sizeof(double)];
+        std::memcpy(raw, &a.euler_rpy_rad[0], sizeof raw);
+        bytes.insert(bytes.end(), raw, raw + sizeof raw);
+      }
+    }
+    return w.truth().state;
+  };
+  std::vector<double> t1, t2, t3;
+  std::vector<std::uint8_t> b1, b2, b3;
+  record(7, t1, b1);
+  record(7, t2, b2);
+  record(8, t3, b3);
+  ASSERT_EQ(t1.size(), t2.size());
+  EXPECT_EQ(std::memcmp(t1.data(), t2.data(), t1.size() * sizeof(double)), 0) << "truth differs between identical runs";
+  ASSERT_EQ(b1.size(), b2.size());
+  EXPECT_TRUE(b1 == b2) << "sensor bytes differ between identical runs";
+  EXPECT_GT(b1.size(), 100000u);
+  EXPECT_FALSE(b1 == b3) << "another seed must change the noise";
+}
+
+TEST(SimWorld, NoNanOrExplosionAcrossSeedsWindAndResolutions) {
+  struct Wind {
+    double steady_mps, w20_mps;
+  };
+  const Wind winds[] = {{0, 0}, {4, 6}, {8, 12}};
+  const int res[][2] = {{7, 5}, {11, 7}, {15, 9}};
+  int caught = 0, runs = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u})
+    for (const auto& wd : winds)
+      for (const auto& rs : res) {
+        SimConfig cfg;
+        cfg.net.nodes_across = rs[0];
+        cfg.net.nodes_down = rs[1];
+        cfg.wind.steady_ned_mps = {-wd.steady_mps, 0.3 * wd.steady_mps, 0};  // headwind + cross
+        cfg.wind.turbulence_w20_mps = wd.w20_mps;
+        cfg.aircraft.speed_mps += wd.steady_mps;  // same ground speed: the catch still happens at ~12 s
+        World w(cfg, seed);
+        test::TestFormationController ctl(cfg);
+        double peak = 0;
+        bool finite = true;
+        int k = 0;
+        while (w.time_s() < 16.0) {
+          if (k++ % kControlDivider == 0) ctl.update(w);
+          w.step();
+          const Truth& t = w.truth();
+          finite &= t.finite;
+          peak = std::max({peak, t.wires[0].tension_n, t.wires[1].tension_n});
+        }
+        const Truth& t = w.truth();
+        const std::string tag = "seed " + std::to_string(seed) + " wind " + std::to_string(wd.steady_mps) + " net " +
+                                std::to_string(rs[0]) + "x" + std::to_string(rs[1]);
+        EXPECT_TRUE(finite) << tag;
+        EXPECT_LT(peak, 1500.0) << tag;  // a 3 kg aircraft at 8 m/s relative cannot pull more
+        // Outcomes in strong wind are physics, not failures (15 m/s airspeed: frame and aircraft
+        // drag exceed what the tilt-limited multirotors can pull, the trailing net lets the
+        // aircraft pass under): only numerical sanity is asserted for them.
+        for (int i = 0; i < 2; ++i) {
+          EXPECT_TRUE(std::isfinite(t.multirotors[i].attitude_q_wxyz[0])) << tag;
+          const auto& q = t.multirotors[i].attitude_q_wxyz;
+          EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-4) << tag;
+        }
+        if (wd.steady_mps == 0) {
+          EXPECT_EQ(t.state, CatchState::kCaught) << tag;
+        }
+        for (const auto& p : w.net_mesh().vertices_ned_m)
+          ASSERT_LT(std::hypot(p[0] - t.net_centroid_ned_m[0], p[1] - t.net_centroid_ned_m[1], p[2] - t.net_centroid_ned_m[2]),
+                    10.0)
+              << tag << ": net node far from the net (explosion)";
+        caught += t.state == CatchState::kCaught;
+        ++runs;
+        std::printf("  %s: %s, hooks %d, peak tension %.1f N\n", tag.c_str(), to_string(t.state), t.hooks_engaged, peak);
+      }
+  std::printf("sweep: %d of %d runs caught\n", caught, runs);
+  EXPECT_GE(caught, runs / 3);
+}
+
+TEST(SimWorld, SensorOutputFlowsAtTheConfiguredRates) {
+  SimConfig cfg;
+  World w(cfg, 3);
+  test::TestFormationController ctl(cfg);
+  run(w, ctl, 2.0, true);
+  const SensorBatch b = w.take_sensor_output();
+  // 1 kHz physics caps the 2000 SPS ADC at one conversion per step: 2000 per wire... per 2 s.
+  EXPECT_EQ(b.adc.size(), 2u * 2000u);
+  EXPECT_EQ(b.spi.size(), 2u * 2u * 500u);          // 250 Hz, 2 encoders, 2 wires
+  EXPECT_EQ(b.attitude.size(), 2u * 100u - 2u);     // 50 Hz, minus the 10 ms latency at the end
+  for (const auto& a : b.adc) EXPECT_FALSE(a.saturated);
+  for (std::size_t i = 1; i < b.gnss.size(); ++i) EXPECT_GE(b.gnss[i].t_s, b.gnss[i - 1].t_s);
+}
+
+#ifdef NETREC_SIM_HAVE_SCENE
+TEST(SimWorld, SceneExportFillsTheRendererScene) {
+  SimConfig cfg;
+  World w(cfg, 1);
+  w.step(0.1);
+  netrec::render::Scene s;
+  fill_scene(w, s);
+  EXPECT_EQ(s.net.vertices_ned_m.size(), static_cast<std::size_t>(cfg.net.nodes_across * cfg.net.nodes_down));
+  EXPECT_EQ(s.net.indices.size(), static_cast<std::size_t>(6 * (cfg.net.nodes_across - 1) * (cfg.net.nodes_down - 1)));
+  EXPECT_NEAR(s.multirotors[0].position_ned_m.z, cfg.multirotor.start_ned_m_1[2], 0.05);
+  EXPECT_EQ(s.wires[1].points_ned_m.size(), 2u);
+  EXPECT_NEAR(s.aircraft.position_ned_m.x, cfg.aircraft.start_ned_m[0] + 0.1 * cfg.aircraft.speed_mps, 0.05);
+}
+#endif
