@@ -59,7 +59,7 @@ bool is_live(const std::string& url) { return url.rfind("socketcan://", 0) == 0;
 
 // Opens the source and reads it into a session. Returns 0 or the exit code.
 int load_session(const Common& o, nb::Session*& out, std::unique_ptr<nb::Session>& holder,
-                 nb::ReadOptions ro = {}) {
+                 nb::ReadOptions ro = {}, netrec::can::Transport::Counters* source_counters = nullptr) {
   nb::SessionConfig sc;
   sc.node_id = static_cast<uint8_t>(o.node);
   if (!o.calibration.empty()) {
@@ -81,7 +81,9 @@ int load_session(const Common& o, nb::Session*& out, std::unique_ptr<nb::Session
   ro.max_s = o.duration_s;
   ro.stop = &g_stop;
   if (is_live(o.source) && std::isfinite(o.duration_s)) alarm(static_cast<unsigned>(std::ceil(o.duration_s)) + 1);
-  if (!nb::read_source(*src, *holder, ro, err)) {
+  const bool read_ok = nb::read_source(*src, *holder, ro, err);
+  if (source_counters) *source_counters = src->counters();
+  if (!read_ok) {
     std::cerr << "netrec-bench: " << err << "\n";
     return 2;
   }
@@ -138,10 +140,13 @@ int run_monitor(const Common& o, const std::string& record, const std::string& i
   };
   nb::Session* s = nullptr;
   std::unique_ptr<nb::Session> h;
-  const int rc = load_session(o, s, h, ro);
+  netrec::can::Transport::Counters sc;
+  const int rc = load_session(o, s, h, ro, &sc);
   if (tty) std::fprintf(stderr, "\n");
   if (rc) return rc;
   auto j = nb::session_summary(*s, o.source);
+  // drops = what the transport knows it lost (SocketCAN: the kernel's receive-queue drops).
+  j["transport"] = {{"received", sc.received}, {"drops", sc.drops}, {"errors", sc.errors}};
   if (!record.empty()) j["recorded"] = {{"file", record}, {"frames", rec->counters().sent}};
   if (o.json) print_json(j);
   else

@@ -66,3 +66,11 @@ if(TARGET netrec_can)
   # can-utils as peers: our recorder == candump -L beside it; our logs replay with canplayer.
   netrec_vm_test(NAME test_vm_canutils SOURCES test_vm_canutils.cpp LIBS netrec_can TIMEOUT 120)
 endif()
+
+if(TARGET netrec_tension AND TARGET netrec_fw_host AND TARGET netrec-bench)
+  # Full bus load: 4 firmware nodes at 9,040 frames/s for 60 s; tension driver + recorder
+  # (netrec-bench monitor, SIGTERMed half way) consuming; nothing lost or reordered by us.
+  netrec_vm_test(NAME test_vm_busload SOURCES test_vm_busload.cpp
+                 LIBS netrec_can netrec_tension netrec_fw_host nlohmann_json::nlohmann_json TIMEOUT 200)
+  add_dependencies(test_vm_busload netrec-bench)
+endif()
