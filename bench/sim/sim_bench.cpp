@@ -1,0 +1,119 @@
+// netrec-sim-bench: lockstep real-time factor of the paper's catch scenario (two multirotors,
+// wires, cloth net, hooked aircraft, sensor models emitting bytes) at a fixed physics rate, and
+// how it scales with the net resolution. The multirotors are flown by the test fixture of
+// tests/sim/catch_fixture.hpp at 100 Hz; sensor output is drained every controller step.
+//
+//   netrec-sim-bench                         # 11x7 net, 1 kHz, 30 s scenario
+//   netrec-sim-bench --nets 7x5,11x7,15x9,21x13 --iterations 2,4 --json
+// Figures are CPU time of this process (getrusage), so other load on the machine inflates them
+// less than wall time would; both are printed.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "catch_fixture.hpp"
+#include "netrec/sim/world.hpp"
+
+namespace {
+
+double cpu_s() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) + 1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+}
+
+struct Result {
+  int nx, ny, iterations;
+  double rate_hz, sim_s, cpu_s, wall_s;
+  std::string outcome;
+  int hooks;
+  std::size_t sensor_bytes;
+};
+
+Result run(int nx, int ny, int iterations, double rate_hz, double sim_s, bool rigid) {
+  netrec::sim::SimConfig cfg;
+  cfg.net.nodes_across = nx;
+  cfg.net.nodes_down = ny;
+  cfg.net.position_iterations = iterations;
+  cfg.net.model = rigid ? netrec::sim::NetModel::kRigid : netrec::sim::NetModel::kSoft;
+  cfg.world.physics_rate_hz = rate_hz;
+  cfg.sensors.gnss.format = netrec::sim::GnssOutputFormat::kBoth;
+  netrec::sim::World w(cfg, 1);
+  netrec::sim::test::TestFormationController ctl(cfg);
+  std::size_t bytes = 0;
+  const double c0 = cpu_s();
+  const auto w0 = std::chrono::steady_clock::now();
+  while (w.time_s() < sim_s - 1e-9) {
+    ctl.update(w);
+    w.step(0.01);
+    const auto b = w.take_sensor_output();
+    bytes += 3 * b.adc.size() + 4 * b.spi.size();
+    for (const auto& g : b.gnss) bytes += g.bytes.size();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  return {nx, ny, iterations, rate_hz, sim_s, cpu_s() - c0, wall, to_string(w.truth().state), w.truth().hooks_engaged, bytes};
+}
+
+std::vector<std::pair<int, int>> parse_nets(const std::string& s) {
+  std::vector<std::pair<int, int>> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    int a = 0, b = 0;
+    if (std::sscanf(item.c_str(), "%dx%d", &a, &b) != 2 || a < 3 || b < 3) throw CLI::ValidationError("--nets", "bad net size '" + item + "' (want e.g. 11x7)");
+    out.emplace_back(a, b);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Lockstep real-time factor of the simulated catch (paper scenario, test-fixture controller)"};
+  std::string nets = "11x7";
+  std::vector<int> iters{2};
+  double rate_hz = 1000, sim_s = 30;
+  bool json = false, rigid = false;
+  app.add_option("--nets", nets, "comma-separated net resolutions, nodes across x down")->capture_default_str();
+  app.add_option("--iterations", iters, "Bullet position iterations to try")->delimiter(',')->capture_default_str();
+  app.add_option("--rate", rate_hz, "physics rate, Hz")->check(CLI::Range(100.0, 20000.0))->capture_default_str();
+  app.add_option("--duration", sim_s, "simulated seconds (the catch happens at ~12 s)")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
+  app.add_flag("--rigid", rigid, "rigid-plate net instead of the cloth");
+  app.add_flag("--json", json, "print the results as JSON on stdout");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  std::vector<std::pair<int, int>> net_list;
+  try {
+    net_list = parse_nets(nets);
+  } catch (const CLI::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  nlohmann::json out = nlohmann::json::array();
+  if (!json) std::printf("%-7s %5s %7s %9s %9s %10s %10s  %s\n", "net", "iter", "rate", "cpu RTF", "wall RTF", "us/step", "bytes", "outcome");
+  for (const auto& [nx, ny] : net_list)
+    for (int it : iters) {
+      std::fprintf(stderr, "running %dx%d, %d iterations ...\n", nx, ny, it);
+      const Result r = run(nx, ny, it, rate_hz, sim_s, rigid);
+      const double steps = r.sim_s * r.rate_hz;
+      if (json) {
+        out.push_back({{"net", std::to_string(nx) + "x" + std::to_string(ny)}, {"iterations", it}, {"rate_hz", rate_hz},
+                       {"sim_s", r.sim_s}, {"cpu_s", r.cpu_s}, {"wall_s", r.wall_s}, {"rtf_cpu", r.sim_s / r.cpu_s},
+                       {"rtf_wall", r.sim_s / r.wall_s}, {"us_per_step_cpu", r.cpu_s / steps * 1e6},
+                       {"sensor_bytes", r.sensor_bytes}, {"outcome", r.outcome}, {"hooks", r.hooks}});
+      } else {
+        std::printf("%-7s %5d %7.0f %8.1fx %8.1fx %10.2f %10zu  %s (%d hooks)\n",
+                    (std::to_string(nx) + "x" + std::to_string(ny)).c_str(), it, rate_hz, r.sim_s / r.cpu_s,
+                    r.sim_s / r.wall_s, r.cpu_s / steps * 1e6, r.sensor_bytes, r.outcome.c_str(), r.hooks);
+      }
+    }
+  if (json) std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
