@@ -1,6 +1,7 @@
 #include "netrec/replay/compare.h"
 
 #include <cmath>
+#include <limits>
 
 #include "netrec/io/channels.h"
 #include "netrec/lcmlog/message_bus.h"
@@ -76,9 +77,20 @@ Comparison compare_outputs(const std::vector<lcmlog::LcmLogEvent>& recorded,
                            const std::vector<lcmlog::LcmLogEvent>& replayed, double tolerance,
                            const std::string& prefix) {
   Comparison cmp;
+  // A log cut short (killed run) may hold setpoints of a last tick whose SUPERVISOR_STATE
+  // marker was never written: compare only up to the last whole tick.
+  int64_t last_tick = std::numeric_limits<int64_t>::max();
+  {
+    const auto marks = by_time<netrec::supervisor_state_t>(recorded, io::kSupervisorStateChannel);
+    if (!marks.empty()) last_tick = marks.rbegin()->first;
+  }
+  auto cut = [last_tick](auto m) {
+    for (auto it = m.begin(); it != m.end();) it = it->first > last_tick ? m.erase(it) : std::next(it);
+    return m;
+  };
   for (int i = 0; i < 2; ++i) {
     const std::string ch = io::setpoint_channel(i);
-    const auto rec = by_time<netrec::setpoint_t>(recorded, ch);
+    const auto rec = cut(by_time<netrec::setpoint_t>(recorded, ch));
     const auto rep = by_time<netrec::setpoint_t>(replayed, prefix + ch);
     cmp.channels[ch] = compare_channel(rec, rep, tolerance, setpoint_error);
   }

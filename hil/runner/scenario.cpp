@@ -1,5 +1,6 @@
 #include "netrec/runner/scenario.h"
 
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -81,9 +82,19 @@ void apply_override(toml::table& root, const std::string& file, const std::strin
   t->insert_or_assign(parts.back(), *parsed.get("v"));
 }
 
-}  // namespace
+// Deep merge: keys of `over` replace those of `base`; tables merge recursively.
+void merge_into(toml::table& base, const toml::table& over) {
+  for (const auto& [k, v] : over) {
+    toml::node* b = base.get(k.str());
+    if (b != nullptr && b->is_table() && v.is_table()) {
+      merge_into(*b->as_table(), *v.as_table());
+    } else {
+      base.insert_or_assign(k.str(), v);
+    }
+  }
+}
 
-Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+toml::table parse_with_base(const std::string& path, int depth) {
   toml::table root;
   try {
     root = toml::parse_file(path);
@@ -92,6 +103,22 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     os << path << ": line " << e.source().begin.line << ": " << e.description();
     throw ScenarioError(os.str());
   }
+  const toml::node* b = root.at_path("scenario.base").node();
+  if (b == nullptr) return root;
+  if (!b->is_string()) throw ScenarioError(path + ": scenario.base: expected a file name");
+  if (depth > 4) throw ScenarioError(path + ": scenario.base: nested more than 4 deep");
+  const std::string base_path =
+      (std::filesystem::path(path).parent_path() / *b->value<std::string>()).string();
+  toml::table base = parse_with_base(base_path, depth + 1);
+  root["scenario"].as_table()->erase("base");
+  merge_into(base, root);
+  return base;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  toml::table root = parse_with_base(path, 0);
   for (const auto& ov : overrides) apply_override(root, path, ov);
 
   static const std::set<std::string> kTables = {"scenario", "hil", "faults", "controller", "world", "multirotor",

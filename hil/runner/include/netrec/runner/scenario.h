@@ -1,5 +1,6 @@
 // A scenario file (TOML): everything one catch needs. Tables:
-//   [scenario]  name, description, duration_s, settle_after_end_s          (netrec-hil)
+//   [scenario]  name, description, duration_s, settle_after_end_s, base     (netrec-hil)
+//               base = "other.toml": that file (relative to this one) first, this one merged over it
 //   [hil]       controller_rate_hz, sensors, truth_rate_hz, gnss_format   (netrec-hil)
 //   [faults]    lcm_loss, tension_silent_after_s, tension_silent_wire, gnss_float_after_s
 //   [controller.*]  the recovery controller (hil/control/controller_config_toml.h)
