@@ -31,3 +31,6 @@ netrec_add_gtest(NAME test_sim_world
 if(TARGET netrec_sim_scene)
   target_compile_definitions(test_sim_world PRIVATE NETREC_SIM_HAVE_SCENE=1)
 endif()
+
+netrec_add_fuzzer(NAME fuzz_sim_config SOURCES fuzz_sim_config.cpp LIBS netrec_sim tomlplusplus::tomlplusplus
+                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/sim_config)
