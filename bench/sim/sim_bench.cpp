@@ -5,6 +5,7 @@
 //
 //   netrec-sim-bench                         # 11x7 net, 1 kHz, 30 s scenario
 //   netrec-sim-bench --nets 7x5,11x7,15x9,21x13 --iterations 2,4 --json
+//   netrec-sim-bench --paced 1 --duration 20    # real-time pacing: overruns, jitter
 // Figures are CPU time of this process (getrusage), so other load on the machine inflates them
 // less than wall time would; both are printed.
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include <sstream>
 
 #include "catch_fixture.hpp"
+#include "netrec/sim/pacer.hpp"
 #include "netrec/sim/world.hpp"
 
 namespace {
@@ -58,6 +60,34 @@ Result run(int nx, int ny, int iterations, double rate_hz, double sim_s, bool ri
   return {nx, ny, iterations, rate_hz, sim_s, cpu_s() - c0, wall, to_string(w.truth().state), w.truth().hooks_engaged, bytes};
 }
 
+// Real-time mode: the same loop paced to the wall clock, one controller step (10 ms) per period.
+int run_paced(double speed, double sim_s, bool json) {
+  netrec::sim::SimConfig cfg;
+  netrec::sim::World w(cfg, 1);
+  netrec::sim::test::TestFormationController ctl(cfg);
+  netrec::sim::SteadyClock clock;
+  netrec::sim::Pacer pacer(clock, 0.01, speed);
+  while (w.time_s() < sim_s - 1e-9) {
+    pacer.wait_next();
+    ctl.update(w);
+    w.step(0.01);
+    (void)w.take_sensor_output();
+  }
+  const auto s = pacer.stats();
+  if (json) {
+    std::printf("%s\n", nlohmann::json{{"speed", speed}, {"iterations", s.iterations}, {"overruns", s.overruns},
+                                        {"late_mean_us", s.mean_late_s * 1e6}, {"late_p99_us", s.p99_late_s * 1e6},
+                                        {"late_max_us", s.max_late_s * 1e6}, {"work_max_us", s.max_work_s * 1e6},
+                                        {"real_time_factor", s.real_time_factor}}.dump(2).c_str());
+  } else {
+    std::printf("paced x%.1f: %llu periods of 10 ms, %llu overruns, late mean %.0f us p99 %.0f us max %.0f us, "
+                "longest step %.0f us, achieved %.3fx\n",
+                speed, static_cast<unsigned long long>(s.iterations), static_cast<unsigned long long>(s.overruns),
+                s.mean_late_s * 1e6, s.p99_late_s * 1e6, s.max_late_s * 1e6, s.max_work_s * 1e6, s.real_time_factor);
+  }
+  return 0;
+}
+
 std::vector<std::pair<int, int>> parse_nets(const std::string& s) {
   std::vector<std::pair<int, int>> out;
   std::stringstream ss(s);
@@ -84,11 +114,15 @@ int main(int argc, char** argv) {
   app.add_option("--duration", sim_s, "simulated seconds (the catch happens at ~12 s)")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
   app.add_flag("--rigid", rigid, "rigid-plate net instead of the cloth");
   app.add_flag("--json", json, "print the results as JSON on stdout");
+  double paced = 0;
+  app.add_option("--paced", paced, "instead: run paced to the wall clock at this speed (1 = real time) and print "
+                                   "the pacing statistics")->check(CLI::Range(0.01, 1000.0));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (paced > 0) return run_paced(paced, sim_s, json);
   std::vector<std::pair<int, int>> net_list;
   try {
     net_list = parse_nets(nets);
