@@ -46,6 +46,7 @@ HalStatus SensorNode::init(Hal& hal, uint64_t now_us) {
   const HalStatus st = adc_.init(hal, config_.adc_gain, config_.adc_rate_sps);
   adc_ok_ = st == HalStatus::kOk;
   if (!adc_ok_) ++counters_.adc_errors;
+  next_adc_retry_us_ = now_us + config_.adc_retry_period_us;
   state_ = adc_ok_ ? NodeState::kBoot : NodeState::kFault;
   return st;
 }
@@ -56,7 +57,8 @@ uint64_t SensorNode::next_deadline_us() const {
                        : enc_phase_ == 1 ? enc1_read_us_
                                          : enc1_read_us_ + config_.encoder_wait_us;
   if (enc < t) t = enc;
-  if (!adc_timed_out_) {
+  if (!adc_ok_ && next_adc_retry_us_ < t) t = next_adc_retry_us_;
+  if (adc_ok_ && !adc_timed_out_) {
     const uint64_t to = last_adc_us_ + config_.adc_timeout_us + 1;
     if (to < t) t = to;
   }
@@ -67,6 +69,16 @@ void SensorNode::step(Hal& hal, uint64_t now_us) {
   CanFrame rx;
   while (hal.can_receive(rx)) handle_command(hal, rx);
 
+  if (!adc_ok_ && now_us >= next_adc_retry_us_) {
+    next_adc_retry_us_ = now_us + config_.adc_retry_period_us;
+    adc_ok_ = adc_.init(hal, config_.adc_gain, config_.adc_rate_sps) == HalStatus::kOk;
+    if (adc_ok_) {
+      last_adc_us_ = now_us;
+      filter_.reset();
+    } else {
+      ++counters_.adc_errors;
+    }
+  }
   if (adc_ok_ && !hal.gpio_read(Pin::kAdcDrdy)) {  // DRDY is active low
     int32_t code = 0;
     bool saturated = false;
@@ -77,7 +89,7 @@ void SensorNode::step(Hal& hal, uint64_t now_us) {
     } else {
       ++counters_.adc_errors;
     }
-  } else if (!adc_timed_out_ && now_us - last_adc_us_ > config_.adc_timeout_us) {
+  } else if (adc_ok_ && !adc_timed_out_ && now_us - last_adc_us_ > config_.adc_timeout_us) {
     adc_timed_out_ = true;
     timeout_flag_pending_ = true;
     ++counters_.adc_errors;

@@ -283,3 +283,23 @@ TEST(SensorNode, CanTxBusyIsCountedNotHidden) {
   ASSERT_FALSE(s.heartbeat.empty());
   EXPECT_GT(s.heartbeat.back().second.can_tx_drop_count, 0);
 }
+
+TEST(SensorNode, MissingAdcReportsFaultAndRetriesInit) {
+  HostNode node(NodeConfig{}, 0, /*adc_absent_at_boot=*/true);
+  node.set_encoder_angle_deg(0, 180);
+  node.set_encoder_angle_deg(1, 180);
+  node.advance_to(900'000);
+  Split s = split(node.take_frames());
+  EXPECT_TRUE(s.tension.empty());
+  ASSERT_EQ(s.heartbeat.size(), 10u);  // the node still says it is alive
+  EXPECT_EQ(s.heartbeat.back().second.state, g::NodeHeartbeat::kStateFault);
+  EXPECT_EQ(s.heartbeat.back().second.adc_error_count, 1);
+  EXPECT_FALSE(s.angles.empty());  // the encoders keep working
+  node.set_adc_absent(false);       // the ADC answers from now on: the retry at t = 1 s succeeds
+  node.set_bridge_code(4242);
+  node.advance_to(1'100'000);
+  s = split(node.take_frames());
+  ASSERT_GT(s.tension.size(), 90u);
+  EXPECT_EQ(s.tension.back().second.bridge_code, 4242);
+  EXPECT_EQ(s.heartbeat.back().second.state, g::NodeHeartbeat::kStateRunning);
+}

@@ -57,6 +57,7 @@ class HostHal final : public Hal {
   uint64_t now_ = 0;
   int32_t bridge_code_ = 0;
   bool adc_stalled_ = false;
+  bool adc_absent_ = false;
   uint32_t excitation_mv_ = 5000;
   size_t tx_limit_ = 0;
   uint64_t conversions_read_ = 0;
@@ -88,6 +89,10 @@ class HostHal final : public Hal {
 
   HalStatus adc_transfer(const uint8_t* tx, uint8_t* rx, size_t n) {
     for (size_t i = 0; i < n; ++i) rx[i] = 0xFF;
+    if (adc_absent_) {
+      adc_started_ = false;  // nothing converts, nothing answers
+      return HalStatus::kOk;
+    }
     switch (tx[0]) {
       case ads1220::kCmdReset:
         adc_started_ = false;
@@ -145,8 +150,9 @@ class HostHal final : public Hal {
   uint64_t last_read_ = 0;
 };
 
-HostNode::HostNode(const NodeConfig& config, uint64_t start_us)
+HostNode::HostNode(const NodeConfig& config, uint64_t start_us, bool adc_absent_at_boot)
     : config_(config), hal_(std::make_unique<HostHal>(start_us)), node_(config) {
+  hal_->adc_absent_ = adc_absent_at_boot;
   node_.init(*hal_, start_us);
   node_.step(*hal_, start_us);
 }
@@ -190,6 +196,7 @@ void HostNode::set_encoder_disconnected(int encoder, bool disconnected) {
 }
 
 void HostNode::set_adc_stalled(bool stalled) { hal_->adc_stalled_ = stalled; }
+void HostNode::set_adc_absent(bool absent) { hal_->adc_absent_ = absent; }
 void HostNode::set_excitation_mv(uint32_t mv) { hal_->excitation_mv_ = mv; }
 void HostNode::set_can_tx_limit(size_t frames) { hal_->tx_limit_ = frames; }
 

@@ -44,7 +44,8 @@ class SensorNode {
   explicit SensorNode(const NodeConfig& config);
 
   // Configures the ADC (reset, registers, start continuous conversion). kError when the ADC
-  // does not read back its configuration; the node then runs degraded (heartbeat still sent).
+  // does not read back its configuration; the node then reports Fault in its heartbeat (which
+  // is still sent) and retries every adc_retry_period_us.
   HalStatus init(Hal& hal, uint64_t now_us);
   void step(Hal& hal, uint64_t now_us);
   uint64_t next_deadline_us() const;
@@ -84,6 +85,7 @@ class SensorNode {
   uint64_t enc1_read_us_ = 0;
   Mts360Reading enc_reading_[2]{};
   uint64_t next_heartbeat_us_ = 0;
+  uint64_t next_adc_retry_us_ = 0;
   // Tare: averaging in progress over tare_remaining_ more filtered samples.
   int32_t tare_code_ = 0;
   bool tared_ = false;

@@ -25,6 +25,8 @@ struct NodeConfig {
   int32_t overload_code = 2577000;
   // No DRDY for this long = ADC timeout (status bit + error counter).
   uint32_t adc_timeout_us = 5000;
+  // While the ADC does not answer its configuration read-back, retry init this often.
+  uint32_t adc_retry_period_us = 1000000;
   // Tare averages this many filtered samples unless the command gives a count.
   uint16_t tare_samples_default = 64;
 };

@@ -42,7 +42,7 @@ class HostHal;
 
 class HostNode {
  public:
-  explicit HostNode(const NodeConfig& config, uint64_t start_us = 0);
+  explicit HostNode(const NodeConfig& config, uint64_t start_us = 0, bool adc_absent_at_boot = false);
   ~HostNode();
   HostNode(const HostNode&) = delete;
   HostNode& operator=(const HostNode&) = delete;
@@ -62,6 +62,10 @@ class HostNode {
   void set_encoder_disconnected(int encoder, bool disconnected);
   // ADC stops converting (DRDY stays high) while stalled.
   void set_adc_stalled(bool stalled);
+  // ADC absent / dead (MISO reads all ones, register read-back fails). Takes effect at the next
+  // SPI transfer; a HostNode constructed, set absent and then advanced sees it at its first
+  // init retry. To boot without an ADC, use the constructor flag.
+  void set_adc_absent(bool absent);
   void set_excitation_mv(uint32_t mv);
   // Limit of frames the fake CAN controller queues before can_send() reports busy (0 = none).
   void set_can_tx_limit(size_t frames);
