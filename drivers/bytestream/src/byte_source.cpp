@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace netrec::bytestream {
 
@@ -238,6 +239,49 @@ ReadResult QueueByteSource::read(std::span<std::uint8_t> buf, double, int) {
   std::copy_n(q_.begin(), n, buf.begin());
   q_.erase(q_.begin(), q_.begin() + static_cast<std::ptrdiff_t>(n));
   return {n, closed_ && q_.empty() ? SourceState::end_of_stream : SourceState::connected};
+}
+
+// ---------------------------------------------------------------- URL factory
+std::unique_ptr<ByteSource> open_byte_source(const std::string& url, std::string& error) {
+  auto num = [](const std::string& t, long lo, long hi, long& v) {
+    char* end = nullptr;
+    v = std::strtol(t.c_str(), &end, 10);
+    return !t.empty() && end && *end == 0 && v >= lo && v <= hi;
+  };
+  if (url.rfind("tcp://", 0) == 0) {
+    const std::string rest = url.substr(6);
+    const auto colon = rest.rfind(':');
+    long port = 0;
+    if (colon == std::string::npos || colon == 0 || !num(rest.substr(colon + 1), 1, 65535, port)) {
+      error = "byte source '" + url + "': expected tcp://HOST:PORT";
+      return nullptr;
+    }
+    TcpClientConfig c;
+    c.host = rest.substr(0, colon);
+    if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']') c.host = c.host.substr(1, c.host.size() - 2);
+    c.port = static_cast<std::uint16_t>(port);
+    return std::make_unique<TcpClientByteSource>(c);
+  }
+  if (url.rfind("serial:", 0) == 0) {
+    std::string dev = url.substr(7);
+    long baud = 115200;
+    const auto colon = dev.rfind(':');
+    if (colon != std::string::npos) {
+      if (!num(dev.substr(colon + 1), 1, 10000000, baud)) {
+        error = "byte source '" + url + "': expected serial:DEVICE[:BAUD]";
+        return nullptr;
+      }
+      dev = dev.substr(0, colon);
+    }
+    return std::make_unique<SerialByteSource>(SerialConfig{dev, static_cast<int>(baud)});
+  }
+  std::string path = url.rfind("file:", 0) == 0 ? url.substr(5) : url;
+  if (path.rfind("//", 0) == 0) path = path.substr(2);
+  if (path.empty()) {
+    error = "byte source '" + url + "': empty path";
+    return nullptr;
+  }
+  return std::make_unique<FileByteSource>(path);
 }
 
 }  // namespace netrec::bytestream

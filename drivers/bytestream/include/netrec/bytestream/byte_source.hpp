@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -133,5 +134,10 @@ class QueueByteSource final : public ByteSource {
   std::deque<std::uint8_t> q_;
   bool closed_ = false;
 };
+
+// Opens a source from a URL: "file:PATH" (or a bare path), "tcp://HOST:PORT",
+// "serial:DEVICE[:BAUD]" (default 115200). nullptr with `error` naming the URL when malformed;
+// a source that cannot open reports it through state()/last_error() instead.
+std::unique_ptr<ByteSource> open_byte_source(const std::string& url, std::string& error);
 
 }  // namespace netrec::bytestream
