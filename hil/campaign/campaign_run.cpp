@@ -142,7 +142,7 @@ CampaignOutcome run_campaign(const CampaignSpec& spec, const RunOptions& opt, co
     rr.run_dir = "runs/" + sr.id;
     const std::string header = "netrec-campaign " + spec.name + " scenario " + sr.id + " (seed " + std::to_string(sr.seed) +
                                ")\nbase: " + spec.base_scenario + "\noverrides: " + rr.params.dump();
-    const WrittenScenario ws = write_scenario(base_text, spec.base_scenario, sr.overrides, header);
+    const WrittenScenario ws = write_scenario(base_text, spec.base_scenario, sr.overrides, header, spec.base_patch);
     for (const auto& k : ws.created_keys)
       if (created_warned.insert(k).second)
         outcome.warnings.push_back("key '" + k + "' is not in the base scenario " + spec.base_scenario + "; it was added");

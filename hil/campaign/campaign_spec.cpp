@@ -185,7 +185,7 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file) {
     os << file << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
     throw SpecError(os.str());
   }
-  check_keys(file, root, "", {"campaign", "criteria", "report", "family"});
+  check_keys(file, root, "", {"campaign", "criteria", "report", "family", "base"});
   CampaignSpec spec;
   spec.file = file;
   const toml::table* c = table_or_fail(file, root.get("campaign"), "campaign");
@@ -227,6 +227,11 @@ CampaignSpec parse_campaign(const std::string& text, const std::string& file) {
       if (!i || i->get() < 0) fail(file, *n, "report.worst", "expected a non-negative integer");
       spec.report.worst = static_cast<int>(i->get());
     }
+  }
+  if (const toml::table* t = table_or_fail(file, root.get("base"), "base")) {
+    std::ostringstream os;
+    os << *t;
+    spec.base_patch = os.str();
   }
   const toml::node* fams = root.get("family");
   const toml::array* fa = fams ? fams->as_array() : nullptr;

@@ -2,6 +2,8 @@
 //
 //   [campaign]  name, base_scenario (path relative to the campaign file), seed, timeout_s
 //   [criteria]  default pass criteria          [report] envelope = ["x.key", "y.key"], worst = N
+//   [base]      tables deep-merged into the base scenario before the overrides (e.g. to give
+//               an array the base lacks: [base.wind] steady_ned_mps = [0.0, 0.0, 0.0])
 //   [[family]]  name, samples, [family.set] fixed overrides, [family.grid] key = [values...]
 //               (cartesian product), [family.random] key = {uniform=[a,b]} | {normal=[mu,sigma],
 //               min=, max=} | {choice=[...]} | {int_uniform=[a,b]}, [family.criteria] overrides.
@@ -66,6 +68,7 @@ struct CampaignSpec {
   std::string name;
   std::string file;           // the campaign file as given
   std::string base_scenario;  // resolved against the campaign file's folder
+  std::string base_patch;     // TOML text of the [base] table ("" = none)
   std::uint64_t seed = 1;
   double timeout_s = 900.0;
   Criteria criteria;

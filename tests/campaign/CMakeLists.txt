@@ -14,3 +14,6 @@ if(TARGET netrec-hil)
   set_tests_properties(campaign_smoke PROPERTIES LABELS hil TIMEOUT 600
     ENVIRONMENT "NETREC_LCM_PYTHON=${NETREC_LCM_PYTHON_DIR};NETREC_PYTHON=${NETREC_PYTHON}")
 endif()
+
+netrec_add_fuzzer(NAME fuzz_campaign_spec SOURCES fuzz_campaign_spec.cpp LIBS netrec_campaign
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)

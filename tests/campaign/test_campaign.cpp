@@ -175,6 +175,24 @@ TEST(ScenarioWriter, OverridesKeysKeepsTypesAndReportsCreated) {
   EXPECT_THROW(write_scenario("[x", "b.toml", {}, ""), SpecError);
 }
 
+TEST(ScenarioWriter, BasePatchMergesTablesBeforeOverrides) {
+  const CampaignSpec spec = parse_campaign(kMin + "[base.wind]\nsteady_ned_mps = [0.0, 0.0, 0.0]\n[base.aircraft]\nspeed_mps = 14.0\n", "c.toml");
+  const std::string base = "[aircraft]\nspeed_mps = 15.0\nmass_kg = 3.0\n";
+  const auto w = write_scenario(base, "b.toml", {{"wind.steady_ned_mps[1]", 3.0}}, "", spec.base_patch);
+  const toml::table t = toml::parse(w.text);
+  EXPECT_EQ(t["wind"]["steady_ned_mps"][1].value<double>(), 3.0);
+  EXPECT_EQ(t["wind"]["steady_ned_mps"][0].value<double>(), 0.0);
+  EXPECT_EQ(t["aircraft"]["speed_mps"].value<double>(), 14.0);
+  EXPECT_EQ(t["aircraft"]["mass_kg"].value<double>(), 3.0);  // kept from the base
+  // Without the patch the array does not exist: the override is an error naming the key.
+  try {
+    write_scenario(base, "b.toml", {{"wind.steady_ned_mps[1]", 3.0}}, "");
+    FAIL();
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("wind.steady_ned_mps[1]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Criteria, JudgesEachCriterion) {
   Criteria c;
   c.caught = true;
