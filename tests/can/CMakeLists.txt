@@ -49,3 +49,5 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/scripts/vcan-vm)
   set_tests_properties(test_can_socketcan_vcan PROPERTIES LABELS vm TIMEOUT 90 SKIP_RETURN_CODE 77 PROCESSORS 2
                        SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
 endif()
+netrec_add_fuzzer(NAME fuzz_dbc_parser SOURCES fuzz_dbc_parser.cpp LIBS netrec_can
+                  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_dbc)

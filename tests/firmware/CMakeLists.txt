@@ -17,3 +17,7 @@ if(TARGET netrec-sensor-node)
                    LIBS netrec_can netrec_firmware nlohmann_json::nlohmann_json LABELS integration)
   add_dependencies(test_sensor_node_cli netrec-sensor-node)
 endif()
+if(TARGET netrec_sensornode_stimulus)
+  netrec_add_fuzzer(NAME fuzz_sensor_node_stimulus SOURCES fuzz_stimulus.cpp LIBS netrec_sensornode_stimulus
+                    CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_stimulus)
+endif()
