@@ -126,6 +126,53 @@ TEST(SimWorld, HoverTensionIsHalfTheNetWeightPerWire) {
   EXPECT_NEAR(w.truth().multirotors[0].position_ned_m[2], cfg.multirotor.start_ned_m_1[2], 0.05);
 }
 
+TEST(SimWorld, SteadyWindDragOnTheHangingNet) {
+  // Hover in a steady 3 m/s wind along +x. A flat plate hanging from its top edge tilts by beta
+  // with the moment balance about that edge W sin(beta) = N(beta), N = q Cd A cos^2(beta) +
+  // c_lin A w cos(beta) (normal force at the centre); the wires then carry N cos(beta)
+  // horizontally and W - N sin(beta) vertically. The rigid net must match that; the cloth
+  // billows (its lower part trails further, like a curtain), so it only has to stay below the
+  // drag of an untilted plate and above zero.
+  for (NetModel model : {NetModel::kRigid, NetModel::kSoft}) {
+    SimConfig cfg;
+    cfg.aircraft.enabled = false;
+    cfg.net.model = model;
+    cfg.net.drag_coefficient = 0.04;
+    cfg.wind.steady_ned_mps = {3.0, 0.0, 0.0};
+    World w(cfg, 1);
+    test::TestFormationController ctl(cfg);
+    run(w, ctl, 20.0, true);
+    Mean fx, fz;
+    while (w.time_s() < 25.0) {
+      ctl.update(w, true);
+      for (int j = 0; j < kControlDivider; ++j) {
+        w.step();
+        fx.add(w.truth().wires[0].force_ned_n[0] + w.truth().wires[1].force_ned_n[0]);
+        fz.add(w.truth().wires[0].force_ned_n[2] + w.truth().wires[1].force_ned_n[2]);
+      }
+    }
+    const double wind = 3.0, A = cfg.net.width_m * cfg.net.height_m;
+    const double q = 0.5 * cfg.world.air_density_kgpm3 * wind * wind;
+    const double W = cfg.net_mass_kg() * cfg.world.gravity_mps2;
+    auto normal_force = [&](double b) {
+      return q * cfg.net.drag_coefficient * A * std::cos(b) * std::cos(b) + cfg.net.linear_damping_nspm2 * A * wind * std::cos(b);
+    };
+    double beta = 0;
+    for (int i = 0; i < 200; ++i) beta = 0.5 * beta + 0.5 * std::asin(std::min(1.0, normal_force(beta) / W));
+    const double fx_pred = normal_force(beta) * std::cos(beta), fz_pred = W - normal_force(beta) * std::sin(beta);
+    std::printf("wind 3 m/s, %s net: plate theory tilt %.1f deg, horizontal %.3f N, vertical %.3f N; simulated %.3f / %.3f N\n",
+                model == NetModel::kRigid ? "rigid" : "cloth", beta * 180 / M_PI, fx_pred, fz_pred, fx.value(), fz.value());
+    if (model == NetModel::kRigid) {
+      EXPECT_NEAR(fx.value(), fx_pred, 0.05 * fx_pred);
+      EXPECT_NEAR(fz.value(), fz_pred, 0.03 * fz_pred);
+    } else {
+      EXPECT_GT(fx.value(), 0.2 * fx_pred);
+      EXPECT_LT(fx.value(), normal_force(0.0));
+      EXPECT_LT(fz.value(), W);  // the tilted net's drag lifts it a little
+    }
+  }
+}
+
 TEST(SimWorld, SoftNetCatchSteadyTensionAndMomentum) {
   SimConfig cfg;  // the paper's scenario
   const CatchResult r = fly_catch(cfg, 1, 40.0);
@@ -173,6 +220,19 @@ TEST(SimWorld, MissIsDetected) {
   run(w, ctl, 16.0);
   EXPECT_EQ(w.truth().state, CatchState::kMissed);
   EXPECT_EQ(w.truth().hooks_engaged, 0);
+}
+
+TEST(SimWorld, WeakHooksTearFree) {
+  // Hook strength: weak hooks (20 N) tear out under the catch's ~100 N loads, strong ones hold.
+  for (double strength : {20.0, 300.0}) {
+    SimConfig cfg;
+    cfg.hooks.break_force_n = strength;
+    World w(cfg, 1);
+    test::TestFormationController ctl(cfg);
+    run(w, ctl, 20.0);
+    EXPECT_EQ(w.truth().state, strength < 100 ? CatchState::kTornFree : CatchState::kCaught) << strength << " N";
+    EXPECT_GE(w.truth().first_hook_t_s, 0.0);
+  }
 }
 
 TEST(SimWorld, LockstepIsBitIdentical) {

@@ -677,7 +677,10 @@ void World::Impl::update_state() {
   truth.hooks_engaged = held;
   if (!aircraft) return;
   const Vector3d pa = to_eigen(aircraft->getCenterOfMassPosition());
-  if (pa.z() + frame_origin.z() > cfg.world.ground_down_m) truth.state = CatchState::kCrashed;
+  // Ground contact before any catch = crashed; after one the aircraft falling is part of torn_free.
+  if ((truth.state == CatchState::kApproach || truth.state == CatchState::kMissed) &&
+      pa.z() + frame_origin.z() > cfg.world.ground_down_m)
+    truth.state = CatchState::kCrashed;
   if (truth.state == CatchState::kApproach) {
     if (engaged > 0) {
       truth.state = CatchState::kCaught;
