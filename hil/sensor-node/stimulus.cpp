@@ -88,7 +88,7 @@ std::optional<std::vector<StimulusRow>> parse_stimulus(const std::string& text, 
       double d = 0;
       int64_t n = 0;
       if (c == "t_s") {
-        if (!to_double(v, d) || d < 0) return fail(c, "'" + v + "' is not a time >= 0 in seconds");
+        if (!to_double(v, d) || d < 0 || d > 1e9) return fail(c, "'" + v + "' is not a time in seconds (0 .. 1e9)");
         r.t_us = static_cast<int64_t>(std::llround(d * 1e6));
         has_t = true;
       } else if (c == "bridge_mv_per_v") {

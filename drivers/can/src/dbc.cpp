@@ -1,6 +1,7 @@
 #include "netrec/can/dbc.h"
 
 #include <bitset>
+#include <charconv>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -29,6 +30,49 @@ bool statement_complete(const std::string& s) {
     if (!in_str && c != ' ' && c != '\t' && c != '\r' && c != '\n') last = c;
   }
   return !in_str && last == ';';
+}
+
+// Decimal integers from the regex groups; false on overflow (never throws, unlike std::stoull).
+bool to_u64(const std::string& s, uint64_t& v) {
+  const char* e = s.data() + s.size();
+  auto r = std::from_chars(s.data(), e, v);
+  return r.ec == std::errc() && r.ptr == e;
+}
+bool to_i64(const std::string& s, int64_t& v) {
+  const char* e = s.data() + s.size();
+  auto r = std::from_chars(s.data(), e, v);
+  return r.ec == std::errc() && r.ptr == e;
+}
+
+constexpr size_t kMaxRegexStatement = 2048;
+
+// VAL_ <id> <signal> (<int> "<text>")* ;
+bool parse_val(const std::string& t, uint64_t& id, std::string& sig, std::vector<std::pair<int64_t, std::string>>& out) {
+  size_t i = 4;
+  auto skip_ws = [&] {
+    while (i < t.size() && (t[i] == ' ' || t[i] == '\t' || t[i] == '\r' || t[i] == '\n')) ++i;
+  };
+  auto token = [&] {
+    skip_ws();
+    const size_t b = i;
+    while (i < t.size() && t[i] != ' ' && t[i] != '\t' && t[i] != '\r' && t[i] != '\n' && t[i] != ';' && t[i] != '"') ++i;
+    return t.substr(b, i - b);
+  };
+  if (!to_u64(token(), id)) return false;
+  sig = token();
+  if (sig.empty()) return false;
+  for (;;) {
+    skip_ws();
+    if (i < t.size() && t[i] == ';') return true;
+    int64_t v = 0;
+    if (!to_i64(token(), v)) return false;
+    skip_ws();
+    if (i >= t.size() || t[i] != '"') return false;
+    const size_t close = t.find('"', i + 1);
+    if (close == std::string::npos) return false;
+    out.emplace_back(v, t.substr(i + 1, close - i - 1));
+    i = close + 1;
+  }
 }
 
 bool parse_double(const std::string& s, double& v) {
@@ -103,8 +147,6 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
       R"re(^SG_\s+(\w+)\s*(M|m\d+)?\s*:\s*(\d+)\s*\|\s*(\d+)\s*@\s*([01])\s*([+-])\s*\(\s*([^,\s]+)\s*,\s*([^)\s]+)\s*\)\s*\[\s*([^|\s]+)\s*\|\s*([^\]\s]+)\s*\]\s*"([^"]*)"\s*(.*)$)re");
   static const std::regex cm_sg_re(R"re(^CM_\s+SG_\s+(\d+)\s+(\w+)\s+"((?:[^"\\]|\\.)*)"\s*;\s*$)re");
   static const std::regex cm_bo_re(R"re(^CM_\s+BO_\s+(\d+)\s+"((?:[^"\\]|\\.)*)"\s*;\s*$)re");
-  static const std::regex val_re(R"re(^VAL_\s+(\d+)\s+(\w+)\s+(.*);\s*$)re");
-  static const std::regex pair_re(R"re((-?\d+)\s+"([^"]*)")re");
 
   DbcDatabase db;
   DbcMessage* cur = nullptr;
@@ -136,14 +178,24 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
       while (!statement_complete(t) && std::getline(in, more)) {
         ++line_no;
         t += "\n" + more;
+        if (t.size() > (64u << 10)) return fail(start_line, "statement longer than 64 KiB (missing ';' or '\"'?)");
       }
       if (!statement_complete(t)) return fail(start_line, "unterminated statement (missing ';')");
     }
     std::smatch m;
+    // libstdc++'s regex engine recurses per character: keep regex input short. Real BO_/SG_
+    // lines are < 200 characters; an over-long comment is ignored rather than parsed.
+    if (t.size() > kMaxRegexStatement && t.rfind("VAL_ ", 0) != 0) {
+      if (t.rfind("CM_", 0) == 0 || t.rfind("BA_", 0) == 0) continue;
+      if (t.rfind("BO_", 0) == 0 || t.rfind("SG_", 0) == 0)
+        return fail(start_line, "statement longer than " + std::to_string(kMaxRegexStatement) + " characters");
+      continue;
+    }
     if (t.rfind("BO_ ", 0) == 0 || t.rfind("BO_\t", 0) == 0) {
       if (!std::regex_match(t, m, bo_re)) return fail(start_line, "cannot parse BO_ (expected 'BO_ id Name: dlc Sender')");
-      const uint64_t raw_id = std::stoull(m[1]);
-      if (raw_id > 0xFFFFFFFFull) return fail(start_line, "message id out of range");
+      uint64_t raw_id = 0, dlc = 0;
+      if (!to_u64(m[1], raw_id) || raw_id > 0xFFFFFFFFull) return fail(start_line, "message id out of range");
+      if (!to_u64(m[3], dlc) || dlc > 64) return fail(start_line, "DLC " + std::string(m[3]) + " > 64");
       DbcMessage msg;
       msg.extended = (raw_id & kDbcExtFlag) != 0;
       msg.id = static_cast<uint32_t>(raw_id & (msg.extended ? kExtIdMask : 0x7FFFFFFFu));
@@ -152,8 +204,6 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
         msg.extended = true;
       }
       msg.name = m[2];
-      const unsigned long dlc = std::stoul(m[3]);
-      if (dlc > 64) return fail(start_line, "DLC " + std::to_string(dlc) + " > 64");
       msg.dlc = static_cast<uint8_t>(dlc);
       msg.sender = m[4];
       if (db.by_key_.count(key(msg.id, msg.extended))) return fail(start_line, "duplicate message id");
@@ -169,9 +219,15 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
       s.name = m[1];
       const std::string mux = m[2];
       if (mux == "M") s.is_multiplexer = true;
-      else if (!mux.empty()) s.multiplexer_value = static_cast<uint32_t>(std::stoul(mux.substr(1)));
-      s.start_bit = static_cast<uint32_t>(std::stoul(m[3]));
-      s.length = static_cast<uint32_t>(std::stoul(m[4]));
+      uint64_t mux_v = 0, start = 0, len = 0;
+      if (!mux.empty() && mux != "M") {
+        if (!to_u64(mux.substr(1), mux_v) || mux_v > 0xFFFFFFFFull) return fail(start_line, "multiplexer value out of range");
+        s.multiplexer_value = static_cast<uint32_t>(mux_v);
+      }
+      if (!to_u64(m[3], start) || start >= 512) return fail(start_line, "signal " + s.name + ": start bit >= 512");
+      if (!to_u64(m[4], len) || len == 0 || len > 64) return fail(start_line, "signal " + s.name + ": length must be 1..64");
+      s.start_bit = static_cast<uint32_t>(start);
+      s.length = static_cast<uint32_t>(len);
       s.little_endian = m[5] == "1";
       s.is_signed = m[6] == "-";
       if (!parse_double(m[7], s.factor)) return fail(start_line, "bad factor '" + std::string(m[7]) + "'");
@@ -190,24 +246,26 @@ std::optional<DbcDatabase> DbcDatabase::parse(std::string_view text, const std::
     }
     if (t.rfind("CM_", 0) == 0) {
       if (std::regex_match(t, m, cm_sg_re)) {
-        if (auto* msg = find_msg(std::stoull(m[1])))
+        uint64_t id = 0;
+        if (auto* msg = to_u64(m[1], id) ? find_msg(id) : nullptr)
           for (auto& s : msg->signals)
             if (s.name == m[2].str()) s.comment = m[3];
       } else if (std::regex_match(t, m, cm_bo_re)) {
-        if (auto* msg = find_msg(std::stoull(m[1]))) msg->comment = m[2];
+        uint64_t id = 0;
+        if (auto* msg = to_u64(m[1], id) ? find_msg(id) : nullptr) msg->comment = m[2];
       }
       continue;  // other comment kinds (BU_, global) are ignored
     }
     if (t.rfind("VAL_ ", 0) == 0) {
-      if (!std::regex_match(t, m, val_re)) return fail(start_line, "cannot parse VAL_");
-      if (auto* msg = find_msg(std::stoull(m[1]))) {
-        const std::string sig = m[2], body = m[3];
-        for (auto& s : msg->signals) {
-          if (s.name != sig) continue;
-          for (auto it = std::sregex_iterator(body.begin(), body.end(), pair_re); it != std::sregex_iterator(); ++it)
-            s.choices[std::stoll((*it)[1])] = (*it)[2];
-        }
-      }
+      // Hand-parsed (value tables can be long; a regex over them recurses per character).
+      std::vector<std::pair<int64_t, std::string>> pairs;
+      uint64_t vid = 0;
+      std::string sig;
+      if (!parse_val(t, vid, sig, pairs)) return fail(start_line, "cannot parse VAL_ (expected 'VAL_ id Signal n \"text\" ... ;')");
+      if (auto* msg = find_msg(vid))
+        for (auto& sg : msg->signals)
+          if (sg.name == sig)
+            for (auto& [v, text] : pairs) sg.choices[v] = text;
       continue;
     }
     // VERSION, NS_ (and its indented keyword list), BS_, BU_, BA_DEF_, BA_, VAL_TABLE_, SIG_VALTYPE_...
