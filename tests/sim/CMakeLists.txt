@@ -8,7 +8,7 @@ foreach(_t netrec_gnss netrec_tension netrec_fw_host netrec_firmware netrec_can)
   endif()
 endforeach()
 netrec_add_gtest(NAME test_sim_unit
-  SOURCES test_sim_config.cpp test_sim_random_wind.cpp test_sim_pacer.cpp test_sim_sensors.cpp
+  SOURCES test_sim_config.cpp test_sim_random_wind.cpp test_sim_pacer.cpp test_sim_sensors.cpp test_sim_autopilot.cpp
   LIBS ${_sim_unit_libs}
   LABELS unit)
 target_include_directories(test_sim_unit PRIVATE ${CMAKE_SOURCE_DIR}/sim/world/src)

@@ -65,14 +65,55 @@ AutopilotOutput Autopilot::update(const Eigen::Vector3d& f_sp, double yaw_sp, co
   out.force_body_n.setZero();
   out.torque_body_nm.setZero();
   const double alpha = 1.0 - std::exp(-dt / std::max(cfg_.motor_time_constant_s, 1e-6));
+  // Differential parts per motor: roll/pitch and yaw separately, for the priorities below.
+  double rp[16], yw[16];
+  double rp_lo = 0, rp_hi = 0;
   for (int k = 0; k < n_; ++k) {
     const auto& a = arm_[static_cast<std::size_t>(k)];
-    double t = fc / n_ - a.y() * tau.x() / r2sum + a.x() * tau.y() / r2sum +
-               spin_[static_cast<std::size_t>(k)] * tau.z() / (n_ * km);
-    if (t < 0.0 || t > t_max_) out.saturated = true;
-    t = std::clamp(t, 0.0, t_max_);
+    rp[k] = -a.y() * tau.x() / r2sum + a.x() * tau.y() / r2sum;
+    yw[k] = spin_[static_cast<std::size_t>(k)] * tau.z() / (n_ * km);
+    rp_lo = std::min(rp_lo, rp[k]);
+    rp_hi = std::max(rp_hi, rp[k]);
+  }
+  // Mixer priorities (as ArduCopter's): roll/pitch first, then yaw, then the collective. If the
+  // roll/pitch spread alone exceeds a motor's range it is scaled down; yaw is scaled into what is
+  // left; the collective is moved into the window that keeps every motor in [0, T_max].
+  double rp_scale = 1.0, yaw_scale = 1.0;
+  if (rp_hi - rp_lo > t_max_) rp_scale = t_max_ / (rp_hi - rp_lo), out.saturated = true;
+  double lo = 1e300, hi = -1e300;
+  for (int k = 0; k < n_; ++k) {
+    lo = std::min(lo, rp_scale * rp[k] + yw[k]);
+    hi = std::max(hi, rp_scale * rp[k] + yw[k]);
+  }
+  if (hi - lo > t_max_) {
+    // Largest yaw scale that keeps the spread within range (bisection: spread is monotonic).
+    double a = 0.0, b = 1.0;
+    for (int it = 0; it < 30; ++it) {
+      const double m = 0.5 * (a + b);
+      double l2 = 1e300, h2 = -1e300;
+      for (int k = 0; k < n_; ++k) {
+        l2 = std::min(l2, rp_scale * rp[k] + m * yw[k]);
+        h2 = std::max(h2, rp_scale * rp[k] + m * yw[k]);
+      }
+      (h2 - l2 <= t_max_ ? a : b) = m;
+    }
+    yaw_scale = a;
+    out.saturated = true;
+    lo = 1e300, hi = -1e300;
+    for (int k = 0; k < n_; ++k) {
+      lo = std::min(lo, rp_scale * rp[k] + yaw_scale * yw[k]);
+      hi = std::max(hi, rp_scale * rp[k] + yaw_scale * yw[k]);
+    }
+  }
+  double c = fc / n_;
+  const double c_lo = -lo, c_hi = t_max_ - hi;  // c_lo <= c_hi by construction
+  if (c < c_lo || c > c_hi) out.saturated = true;
+  c = std::clamp(c, c_lo, std::max(c_lo, c_hi));
+  for (int k = 0; k < n_; ++k) {
+    const double t = std::clamp(c + rp_scale * rp[k] + yaw_scale * yw[k], 0.0, t_max_);
     double& ta = thrust_[static_cast<std::size_t>(k)];
     ta += alpha * (t - ta);
+    const auto& a = arm_[static_cast<std::size_t>(k)];
     // Thrust along -z_b at (x, y, 0): torque r x F = (-y T, x T, 0); rotor drag yaw = spin km T.
     out.force_body_n.z() -= ta;
     out.torque_body_nm += Eigen::Vector3d(-a.y() * ta, a.x() * ta, spin_[static_cast<std::size_t>(k)] * km * ta);

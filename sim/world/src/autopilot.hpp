@@ -3,9 +3,10 @@
 // Input: the formation controller's force setpoint F (NED, N) = desired rotor force vector, and
 // a yaw setpoint. Output: the rotor force and torque the motors actually produce this step.
 // Steps: tilt-limit F -> desired body z axis b3d = -F/|F| and heading -> geometric SO(3) PD
-// (Lee et al.) torque -> per-motor thrusts by the pseudo-inverse of the X-octo mixing matrix ->
-// clamp each motor to [0, T_max] (so no motor exceeds its maximum, the paper's torque limit)
-// -> first-order motor lag -> force/torque from the lagged motor thrusts.
+// (Lee et al.) torque -> per-motor thrusts by the pseudo-inverse of the X-octo mixing matrix with
+// ArduCopter-like priorities (roll/pitch over yaw over collective) so no motor leaves [0, T_max]
+// (the paper's torque limit) and attitude authority survives a saturated collective ->
+// first-order motor lag -> force/torque from the lagged motor thrusts.
 #pragma once
 
 #include <Eigen/Core>

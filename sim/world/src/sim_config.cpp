@@ -340,7 +340,7 @@ void validate_sim_config(const SimConfig& c) {
   req(std::isfinite(c.world.physics_rate_hz) && c.world.physics_rate_hz >= 100 && c.world.physics_rate_hz <= 20000,
       "world.physics_rate_hz: must be in [100, 20000]");
   req(c.multirotor.mass_kg > 0, "multirotor.mass_kg: must be > 0");
-  req(c.multirotor.motor_count >= 4, "multirotor.motor_count: must be >= 4");
+  req(c.multirotor.motor_count >= 4 && c.multirotor.motor_count <= 12, "multirotor.motor_count: must be in [4, 12]");
   req(c.multirotor.thrust_to_hover_ratio > 1.0, "multirotor.thrust_to_hover_ratio: must be > 1 (else it cannot hover)");
   req(c.net.nodes_across >= 3 && c.net.nodes_down >= 3, "net.nodes_across/nodes_down: must be >= 3");
   req(c.net.position_iterations >= 1, "net.position_iterations: must be >= 1");
