@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       else
         std::cout << human_stats(j);
     }
-    if (stat_json) std::cout << all.dump() << "\n";
+    if (stat_json) std::cout << all.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)  /* paths need not be UTF-8 */ << "\n";
     return rc;
   }
 
