@@ -1,0 +1,186 @@
+// netrec-sim: the simulator as a real-time process. Steps the Bullet world paced to the wall
+// clock, runs the sensor chain (firmware host nodes -> CAN -> tension drivers, GNSS bytes -> GNSS
+// feed) and publishes the controller's inputs (STATE_*, GNSS_*, TENSION_*) and SIM_TRUTH over LCM;
+// applies SETPOINT_* received over LCM. With --can URL the CAN frames cross a real bus
+// (e.g. socketcan://vcan0). Message sample times (header.t_us) are simulation time, so the
+// controller runs with --clock header (netrec-hil --realtime starts it so).
+//   netrec-sim hil/scenarios/paper-nominal.toml --seed 1 --summary out/rt/summary.json
+// Also measures the loop latency: wall time from publishing the first sample of a controller
+// period to receiving that period's setpoint (p50/p99 in the summary).
+// Exit codes: 0 ran, 1 runtime failure, 2 usage/scenario error.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <regex>
+#include <thread>
+
+#include "netrec/io/channels.h"
+#include "netrec/lcmlog/message_bus.h"
+#include "netrec/runner/output_files.h"
+#include "netrec/runner/scenario.h"
+#include "netrec/runner/scorer.h"
+#include "netrec/runner/sensor_pipeline.h"
+#include "netrec/runner/truth_msg.h"
+#include "netrec/setpoint_t.hpp"
+#include "netrec/sim/pacer.hpp"
+#include "netrec/sim/world.hpp"
+#include "netrec/supervisor_event_t.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+double pct(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5))];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace netrec;
+  CLI::App app{"netrec-sim: the simulator as a real-time process publishing over LCM (and CAN)"};
+  std::string scenario, lcm_url = "udpm://239.255.76.67:7667?ttl=0", can_url, summary_path;
+  std::vector<std::string> sets;
+  uint64_t seed = 1;
+  double speed = 1.0, wait_controller_s = 5.0;
+  bool quiet = false;
+  app.add_option("scenario", scenario, "scenario TOML")->required()->check(CLI::ExistingFile);
+  app.add_option("--seed", seed, "random seed");
+  app.add_option("--lcm-url", lcm_url, "LCM provider")->capture_default_str();
+  app.add_option("--speed", speed, "simulated seconds per wall second")->capture_default_str();
+  app.add_option("--can", can_url, "CAN transport for the sensor nodes' frames (default in-process)");
+  app.add_option("--set", sets, "override a scenario key (TOML syntax), repeatable");
+  app.add_option("--summary", summary_path, "write the run summary (summary.json fields) here");
+  app.add_option("--wait-controller", wait_controller_s, "seconds to wait for the first setpoint before starting the clock")->capture_default_str();
+  app.add_flag("-q,--quiet", quiet, "no progress on stderr");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  try {
+    const auto sc = runner::load_scenario(scenario, sets);
+    auto bus = lcmlog::open_bus(lcm_url);
+    sim::World world(sc.sim, seed);
+    runner::RawSinks sinks;
+    std::string err;
+    auto pipeline = sc.hil.sensors == "truth" ? runner::make_truth_pipeline(sc) : runner::make_driver_pipeline(sc, can_url, sinks, err);
+    if (!pipeline) throw runner::ScenarioError(err);
+    runner::ScoreConfig scfg;
+    scfg.path = control::PathFrame(sc.controller.runway.origin_ned_m, sc.controller.runway.course_rad);
+    scfg.net_width_m = sc.sim.net.width_m;
+    scfg.net_height_m = sc.sim.net.height_m;
+    runner::Scorer scorer(scfg);
+
+    const auto period_us = static_cast<int64_t>(std::llround(1e6 / sc.hil.controller_rate_hz));
+    std::map<int64_t, std::chrono::steady_clock::time_point> published;  // tick time -> first publish
+    std::vector<double> latency_s;
+    uint64_t setpoints = 0, answered = 0;
+    control::SupervisorState state = control::SupervisorState::INIT;
+    bool got_any = false;
+    bus->subscribe("SETPOINT_(MR1|MR2)", [&](const lcmlog::BusMessage& m) {
+      netrec::setpoint_t sp{};
+      if (!lcmlog::decode(m.data, sp) || sp.vehicle_id < 1 || sp.vehicle_id > 2) return;
+      got_any = true;
+      ++setpoints;
+      if (sp.vehicle_id == 1) {
+        auto it = published.find(sp.header.t_us);
+        // The first ticks include the controller's start-up: not part of the loop latency.
+        if (it != published.end() && ++answered > 10) {
+          latency_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
+        }
+        if (it != published.end()) published.erase(published.begin(), std::next(it));
+      }
+      if (sp.active) world.apply_setpoint(sp.vehicle_id - 1, {sp.force_ned_n[0], sp.force_ned_n[1], sp.force_ned_n[2]}, sp.header.t_us * 1e-6);
+    });
+    bus->subscribe(io::kSupervisorEventChannel, [&](const lcmlog::BusMessage& m) {
+      netrec::supervisor_event_t e{};
+      if (!lcmlog::decode(m.data, e)) return;
+      control::ControllerOutputs o;
+      o.t_s = e.header.t_us * 1e-6;
+      control::Transition tr{o.t_s, static_cast<control::SupervisorState>(e.from_state), static_cast<control::SupervisorState>(e.to_state), e.reason, e.attempt};
+      o.transitions.push_back(tr);
+      o.state = tr.to;
+      state = tr.to;
+      scorer.observe_controller(o);
+    });
+
+    // Wait until the controller answers (it ticks once samples arrive; publish hold-still inputs).
+    std::vector<runner::Emitted> emitted;
+    // The controller (--clock header) steps at tick T once an input sampled at >= T arrives:
+    // that publication starts the latency measurement of tick T.
+    int64_t next_mark_us = period_us;
+    const std::regex input_re(io::kInputChannelsRegex);
+    const auto publish_all = [&]() {
+      std::stable_sort(emitted.begin(), emitted.end(), [](const runner::Emitted& a, const runner::Emitted& b) { return a.t_us < b.t_us; });
+      for (const auto& e : emitted) {
+        const bool input = std::regex_match(e.channel, input_re);
+        if (input && e.t_us >= next_mark_us) {
+          const int64_t tick = e.t_us - e.t_us % period_us;
+          published.emplace(tick, std::chrono::steady_clock::now());
+          next_mark_us = tick + period_us;
+        }
+        bus->publish(e.channel, e.data, e.t_us);
+      }
+    };
+    sim::SteadyClock clock;
+    sim::Pacer pacer(clock, static_cast<double>(period_us) * 1e-6, speed);
+    const auto wall0 = std::chrono::steady_clock::now();
+    const auto duration_us = static_cast<int64_t>(std::llround(sc.meta.duration_s * 1e6));
+    int64_t t_us = 0, seq_truth = 0;
+    std::optional<int64_t> end_us;
+    double next_progress = 5.0;
+    const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_controller_s);
+    while (t_us < duration_us && !g_stop.load()) {
+      world.step(static_cast<double>(period_us) * 1e-6);
+      t_us += period_us;
+      const auto& truth = world.truth();
+      emitted.clear();
+      pipeline->process(world.take_sensor_output(), truth, emitted);
+      emitted.push_back({t_us, io::kSimTruthChannel, lcmlog::encode(runner::truth_message(truth, t_us, seq_truth++))});
+      publish_all();
+      scorer.observe_truth(truth);
+      bus->dispatch(0);
+      if (!got_any) {  // hold the clock until the controller is up
+        while (!got_any && std::chrono::steady_clock::now() < wait_until && !g_stop.load()) bus->dispatch(10);
+      }
+      pacer.wait_next();
+      bus->dispatch(0);
+      if (!end_us && (state == control::SupervisorState::END || state == control::SupervisorState::STOP)) end_us = t_us;
+      if (end_us && t_us - *end_us >= static_cast<int64_t>(sc.meta.settle_after_end_s * 1e6)) break;
+      if (!quiet && truth.t_s >= next_progress) {
+        std::fprintf(stderr, "netrec-sim: t=%.1f s %s\n", truth.t_s, control::to_string(state));
+        next_progress += 5.0;
+      }
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    nlohmann::json j = scorer.to_json();
+    const auto ps = pacer.stats();
+    j["scenario"] = sc.meta.name;
+    j["scenario_file"] = scenario;
+    j["seed"] = seed;
+    j["mode"] = "realtime";
+    j["sensors"] = pipeline->describe();
+    j["sim_time_s"] = t_us * 1e-6;
+    j["wall_time_s"] = wall_s;
+    j["real_time_factor"] = wall_s > 0 ? t_us * 1e-6 / wall_s : 0.0;
+    j["interrupted"] = g_stop.load();
+    j["setpoints_received"] = setpoints;
+    j["latency_s"] = {{"samples", latency_s.size()}, {"p50", pct(latency_s, 0.5)}, {"p99", pct(latency_s, 0.99)},
+                      {"max", pct(latency_s, 1.0)}};
+    j["pacing"] = {{"overruns", ps.overruns}, {"iterations", ps.iterations}, {"max_late_s", ps.max_late_s}, {"p99_late_s", ps.p99_late_s}};
+    if (!summary_path.empty()) runner::write_json_file(summary_path, j);
+    if (!quiet) std::fprintf(stderr, "netrec-sim: %s, %zu latency samples p50 %.3f ms p99 %.3f ms\n", j["caught"].get<bool>() ? "caught" : "not caught",
+                             latency_s.size(), pct(latency_s, 0.5) * 1e3, pct(latency_s, 0.99) * 1e3);
+  } catch (const runner::ScenarioError& e) {
+    std::fprintf(stderr, "netrec-sim: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "netrec-sim: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
