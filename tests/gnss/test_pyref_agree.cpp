@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <unistd.h>
 #include <sstream>
 
 #include "gnss_test_util.hpp"
@@ -227,7 +228,7 @@ TEST(RandomStreams, AgreeWithReference) {
   for (unsigned seed : {1u, 2u, 3u}) {
     std::mt19937 rng(seed);
     const auto bytes = random_stream(rng, 400);
-    const std::string path = ::testing::TempDir() + "/gnss_random_" + std::to_string(seed) + ".bin";
+    const std::string path = ::testing::TempDir() + "/gnss_random_" + std::to_string(::getpid()) + "_" + std::to_string(seed) + ".bin";
     FILE* f = std::fopen(path.c_str(), "wb");
     ASSERT_NE(f, nullptr);
     std::fwrite(bytes.data(), 1, bytes.size(), f);

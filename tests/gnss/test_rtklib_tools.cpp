@@ -107,13 +107,18 @@ TEST(RtklibTools, Str2strServesPosOverTcp) {
     }
   }
   ASSERT_TRUE(synced) << "no data from str2str within 20 s: " << src.last_error();
-  std::size_t off = 0;
-  while (off < pos.size()) {
+  // str2str's TCP server drops what the client's socket cannot take at once, so keep at most
+  // 16 KiB in flight: write a chunk, then read until it has (nearly) all arrived.
+  std::size_t off = 0, received = 0;
+  while (off < pos.size() && now_s(t0) < 40) {
     const ssize_t w = ::write(in[1], pos.data() + off, std::min<std::size_t>(4096, pos.size() - off));
     ASSERT_GT(w, 0);
     off += static_cast<std::size_t>(w);
-    auto r = src.read(buf, now_s(t0), 0);  // keep draining so neither side blocks
-    c.feed(std::span<const std::uint8_t>(buf.data(), r.n));
+    do {
+      auto r = src.read(buf, now_s(t0), off > received + 16384 ? 10 : 0);
+      received += r.n;
+      c.feed(std::span<const std::uint8_t>(buf.data(), r.n));
+    } while (off > received + 16384 && now_s(t0) < 40);
   }
   while (c.solutions < 4521 && now_s(t0) < 40) {
     auto r = src.read(buf, now_s(t0), 20);
@@ -220,7 +225,8 @@ TEST(RtklibTools, RawxPassThroughConvbinIdentical) {
     }
   }
   EXPECT_EQ(rawx, 39);
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = ::testing::TempDir() + "/gnss_convbin_" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
   const std::string re_path = dir + "/m8t_reemitted.ubx";
   {
     std::ofstream o(re_path, std::ios::binary);

@@ -5,9 +5,10 @@
 // GnssFix per navigation epoch, and one "loss" fix from poll() when epochs stop. Pure: time is
 // only what the caller passes. Not thread-safe.
 //
-// Epoch sources (the first kind seen in the stream wins, so duplicated solutions in one stream
-// do not double the rate): NAV-PVT > NAV-SOL > NAV-POSLLH(+NAV-VELNED, same iTOW) > RTKLIB
-// line > NMEA GGA.
+// Epoch sources, in order of preference: NAV-PVT > NAV-SOL > NAV-POSLLH(+NAV-VELNED, same
+// iTOW) > RTKLIB line > NMEA GGA. Once a better kind has been seen, worse kinds in the same
+// stream are ignored for good, so a receiver that outputs NAV-PVT and GGA gives one fix per
+// epoch (before the first NAV-PVT arrives, GGA epochs are used).
 //   quality  NAV-PVT carrSoln 2 fixed / 1 float, else diffSoln -> dgps, gnssFixOK + fixType
 //            2..4 -> single; RTKLIB Q1 fixed, Q2 float, Q3/Q4 dgps, Q5/Q6 single; GGA 4 fixed,
 //            5 float, 2/3/9 dgps, 1 single, 0/6/7/8 none.
