@@ -34,7 +34,7 @@ macro(netrec_add_subdirs)
   endforeach()
 endmacro()
 
-# netrec_add_fuzzer(NAME <name> SOURCES <files...> LIBS <targets...> [CORPUS <dir>])
+# netrec_add_fuzzer(NAME <name> SOURCES <files...> LIBS <targets...> [CORPUS <dirs or files...>])
 # A fuzz target defines `extern "C" int LLVMFuzzerTestOneInput(const uint8_t*, size_t)`.
 # - Normal (gcc) build: linked with tests/fuzz_driver/standalone_fuzz_driver.cpp, which replays
 #   the seed corpus and a fixed number of deterministic mutations of it (label `fuzz`, seconds).
@@ -45,7 +45,7 @@ if(NOT TARGET netrec_fuzzers)
   add_custom_target(netrec_fuzzers)
 endif()
 function(netrec_add_fuzzer)
-  cmake_parse_arguments(F "" "NAME;CORPUS" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS;CORPUS" ${ARGN})
   if(NETREC_FUZZ)
     add_executable(${F_NAME} ${F_SOURCES})
     target_compile_options(${F_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
