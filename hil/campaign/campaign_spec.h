@@ -43,7 +43,7 @@ struct Criteria {
   std::optional<double> max_impact_relative_speed_mps;
   std::optional<double> max_peak_tension_n;    // over both wires
   std::optional<double> min_vehicle_separation_m;
-  std::optional<double> max_miss_distance_m;
+  std::optional<double> max_miss_distance_m;  // only judged when caught = true is expected
   bool expect_abort = false;                   // true: an ABORT must occur; false: none may
   std::string abort_reason_contains;           // with expect_abort: reason must contain this
   // Overlay: fields set in `over` replace those of this.

@@ -96,7 +96,9 @@ Verdict judge(const RunMetrics& m, const Criteria& c) {
     else if (*m.min_vehicle_separation_m < *c.min_vehicle_separation_m)
       f.push_back("min_vehicle_separation_m: " + fmt(*m.min_vehicle_separation_m) + " m < min " + fmt(*c.min_vehicle_separation_m) + " m");
   }
-  if (c.max_miss_distance_m) {
+  // The miss distance is the aim of a catch: judged only where a catch is expected (an ABORT
+  // family leaves the aircraft wherever the abort left it).
+  if (c.max_miss_distance_m && c.caught.value_or(false)) {
     if (!m.miss_distance_m) f.push_back("miss_distance_m: missing in summary.json");
     else if (*m.miss_distance_m > *c.max_miss_distance_m)
       f.push_back("miss_distance_m: " + fmt(*m.miss_distance_m) + " m > max " + fmt(*c.max_miss_distance_m) + " m");

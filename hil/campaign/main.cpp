@@ -164,6 +164,9 @@ int main(int argc, char** argv) {
       if (!no_plots) o.plot_cmd = plot_cmd.empty() ? default_plot_cmd() : std::vector<std::string>{plot_cmd};
       o.baseline = baseline;
       o.force = force;
+      // Parallel runs already fill the cores: llvmpipe's own render threads (one per core by
+      // default) would only contend with the other runs. The user's setting wins.
+      if (jobs > 1) setenv("LP_NUM_THREADS", "1", 0);
       std::fprintf(stderr, "netrec-campaign: %s: running with %s, %d job(s)\n", spec.name.c_str(), o.runner[0].c_str(), jobs);
       const CampaignOutcome oc = run_campaign(spec, o, print_progress);
       if (stop_requested()) {

@@ -217,6 +217,16 @@ TEST(Criteria, JudgesEachCriterion) {
   nlohmann::json aborted = s;
   aborted["supervisor_states"] = {{0.0, "STANDBY", ""}, {3.0, "ABORT", "tension stale (wire 1)"}};
   aborted["caught"] = false;
+  // An expected ABORT is not judged on the miss distance (inherited limits do not apply).
+  Criteria cm = c;
+  cm.max_miss_distance_m = 1.0;
+  aborted["miss_distance_m"] = 5.0;
+  EXPECT_EQ(fails({{"miss_distance_m", 1.5}}).size(), 0u);  // c has no miss limit
+  {
+    nlohmann::json x = s;
+    x["miss_distance_m"] = 1.5;
+    EXPECT_EQ(judge(extract_metrics(x), cm).failures.size(), 1u);
+  }
   const auto v = judge(extract_metrics(aborted), c);
   EXPECT_FALSE(v.pass);
   EXPECT_EQ(v.failures.size(), 2u);  // not caught + unexpected ABORT
@@ -224,6 +234,7 @@ TEST(Criteria, JudgesEachCriterion) {
   ca.caught = false;
   ca.expect_abort = true;
   ca.abort_reason_contains = "tension";
+  ca.max_miss_distance_m = 1.0;
   EXPECT_TRUE(judge(extract_metrics(aborted), ca).pass);
   ca.abort_reason_contains = "gnss";
   EXPECT_FALSE(judge(extract_metrics(aborted), ca).pass);
