@@ -145,23 +145,30 @@ int main(int argc, char** argv) {
     } else {
       std::vector<netrec::io::TimedInput> batch;
       std::optional<int64_t> next_tick, first_tick;
-      int64_t header_now = 0;
       while (!g_stop.load()) {
         batch.clear();
         for (auto& s : srcs) s->poll(std::numeric_limits<int64_t>::max(), batch);
-        for (const auto& in : batch) {
-          std::visit([&](const auto& m) { header_now = std::max(header_now, m.header.t_us); }, in.msg);
-        }
-        const int64_t now = clock == "wall" ? wall_us() : header_now;
-        if (now > 0 && !next_tick) next_tick = node.next_tick_after(now);
-        // In header mode ticks are due once a sample newer than the tick time arrived; inputs
-        // arriving in the same batch are delivered first (they are older than `now`).
-        for (const auto& in : batch) node.on_input(in);
-        while (next_tick && now >= *next_tick && !g_stop.load()) {
-          if (!first_tick) first_tick = *next_tick;
-          report(*next_tick, node.tick(*next_tick));
-          *next_tick += node.period_us();
-          if (duration_s > 0 && (*next_tick - *first_tick) * 1e-6 >= duration_s) g_stop.store(true);
+        auto run_ticks = [&](int64_t now, bool strict) {
+          if (now > 0 && !next_tick) next_tick = node.next_tick_after(now);
+          while (next_tick && (strict ? now > *next_tick : now >= *next_tick) && !g_stop.load()) {
+            if (!first_tick) first_tick = *next_tick;
+            report(*next_tick, node.tick(*next_tick));
+            *next_tick += node.period_us();
+            if (duration_s > 0 && (*next_tick - *first_tick) * 1e-6 >= duration_s) g_stop.store(true);
+          }
+        };
+        if (clock == "header") {
+          // Causal rule: the step at T runs when the first input sampled after T arrives, before
+          // that input is delivered (inputs sampled at or before T are delivered first).
+          for (const auto& in : batch) {
+            int64_t t_in = 0;
+            std::visit([&](const auto& m) { t_in = m.header.t_us; }, in.msg);
+            run_ticks(t_in, true);
+            node.on_input(in);
+          }
+        } else {
+          for (const auto& in : batch) node.on_input(in);
+          run_ticks(wall_us(), false);
         }
         if (batch.empty()) std::this_thread::sleep_for(std::chrono::microseconds(200));
       }

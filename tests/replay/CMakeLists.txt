@@ -1,0 +1,10 @@
+# Replay: comparison unit tests, other log formats, lcm-logplayer into netrec-controller.
+if(TARGET netrec_replay)
+  netrec_add_gtest(NAME test_replay_compare SOURCES test_replay_compare.cpp LIBS netrec_replay LABELS unit)
+endif()
+if(TARGET netrec_runner)
+  netrec_add_gtest(NAME test_replay_sources SOURCES test_replay_sources.cpp LIBS netrec_runner LABELS integration)
+  add_dependencies(test_replay_sources netrec-controller netrec-replay)
+  netrec_add_gtest(NAME test_replay_logplayer SOURCES test_replay_logplayer.cpp LIBS netrec_runner LABELS integration TIMEOUT 120)
+  add_dependencies(test_replay_logplayer netrec-controller netrec-hil)
+endif()

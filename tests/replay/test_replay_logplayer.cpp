@@ -1,0 +1,44 @@
+// A recorded lockstep run played by the real `lcm-logplayer` (LCM's own tool) into a separately
+// started netrec-controller process: the controller, fed over UDP multicast, flies the same
+// supervisor sequence. Runs in a private network namespace (unshare -n) so the multicast stays
+// on this test's loopback; skipped with the reason when namespaces or lcm-logplayer are missing.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../hil/hil_test_util.h"
+
+using namespace hiltest;
+
+TEST(ReplayLogplayer, LcmLogplayerIntoASeparateController) {
+  if (sh("command -v lcm-logplayer >/dev/null && command -v unshare >/dev/null && unshare -n true 2>/dev/null") != 0) {
+    GTEST_SKIP() << "needs lcm-logplayer and unshare -n (network namespaces, root)";
+  }
+  const auto d = temp_dir("replay_logplayer");
+  const auto summary = run("paper-nominal.toml", d, 1);
+  ASSERT_TRUE(summary["caught"].get<bool>());
+  const std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  // Only the inputs are played; the controller publishes under REPLAY_ to keep apart from any
+  // recorded outputs. The controller steps on the sample times (--clock header).
+  const auto script = d / "play.sh";
+  std::ofstream(script) << "set -e\nip link set lo up\nip route add 224.0.0.0/4 dev lo\n"
+                        << bin("netrec-controller") << " --config " << (d / "scenario.toml").string() << " --source 'lcm:" << url
+                        << "' --lcm-url '" << url << "' --clock header --channel-prefix REPLAY_ --json -q > " << (d / "ctl.json").string()
+                        << " &\nctl=$!\nsleep 0.5\nlcm-logplayer -s 5 -e '^(STATE|GNSS|TENSION)_.*' -l '" << url << "' "
+                        << (d / "run.lcmlog").string() << " >/dev/null\nsleep 0.5\nkill -TERM $ctl\nwait $ctl\n";
+  ASSERT_EQ(sh("timeout 60 unshare -n sh " + script.string() + " 2>" + (d / "err.txt").string()), 0) << slurp(d / "err.txt");
+  const auto j = nlohmann::json::parse(slurp(d / "ctl.json"));
+  EXPECT_GT(j["inputs"].get<int>(), 10000);
+  std::vector<std::string> states;
+  for (const auto& s : j["supervisor_states"]) states.push_back(s[1].get<std::string>());
+  const std::vector<std::string> want = {"STANDBY", "APPROACH", "START", "CATCH", "END"};
+  EXPECT_EQ(states, want) << j.dump();
+  // Its START and CATCH happen at the recorded run's times (to a controller period or two).
+  for (const auto& rec : summary["supervisor_states"]) {
+    for (const auto& got : j["supervisor_states"]) {
+      if (got[1] == rec[1] && (rec[1] == "START" || rec[1] == "CATCH")) {
+        EXPECT_NEAR(got[0].get<double>(), rec[0].get<double>(), 0.05) << rec[1];
+      }
+    }
+  }
+}
