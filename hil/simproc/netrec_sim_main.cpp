@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
     double next_progress = 5.0;
     const auto wait_until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_controller_s);
     while (t_us < duration_us && !g_stop.load()) {
+      const auto iter_start = std::chrono::steady_clock::now();
       world.step(static_cast<double>(period_us) * 1e-6);
       t_us += period_us;
       const auto& truth = world.truth();
@@ -147,6 +148,10 @@ int main(int argc, char** argv) {
       if (!got_any) {  // hold the clock until the controller is up
         while (!got_any && std::chrono::steady_clock::now() < wait_until && !g_stop.load()) bus->dispatch(10);
       }
+      // Serve setpoints while the period lasts so a reply is stamped when it arrives (the loop
+      // latency), not when the pacer wakes; stop short of the deadline and let the pacer sleep.
+      const auto serve_until = iter_start + std::chrono::duration<double>(0.8 * static_cast<double>(period_us) * 1e-6 / speed);
+      while (!published.empty() && std::chrono::steady_clock::now() < serve_until) bus->dispatch(1);
       pacer.wait_next();
       bus->dispatch(0);
       if (!end_us && (state == control::SupervisorState::END || state == control::SupervisorState::STOP)) end_us = t_us;
