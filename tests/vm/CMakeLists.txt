@@ -74,3 +74,17 @@ if(TARGET netrec_tension AND TARGET netrec_fw_host AND TARGET netrec-bench)
                  LIBS netrec_can netrec_tension netrec_fw_host nlohmann_json::nlohmann_json TIMEOUT 200)
   add_dependencies(test_vm_busload netrec-bench)
 endif()
+
+if(TARGET netrec-hil)
+  # The paper's catch with the sensor nodes' frames crossing vcan0 (lockstep; and --realtime when
+  # netrec-sim / netrec-controller are built), against the in-process reference run.
+  # Under TCG the catch takes ~10+ min (Bullet's floating point ~50x slower than native, plus
+  # ~3 ms per CAN frame in the lockstep drain), beyond the vm budget: opt in with
+  # -DNETREC_VM_HIL=ON (nightly); otherwise CTest lists it as Disabled.
+  option(NETREC_VM_HIL "Run test_vm_hil (the HIL catch over vcan0 in the VM, ~10+ min)" OFF)
+  netrec_vm_script_test(NAME test_vm_hil SCRIPT test_vm_hil.sh TIMEOUT 1800)
+  set_property(TEST test_vm_hil APPEND PROPERTY ENVIRONMENT "NETREC_VM_HIL_TIMEOUT=1500")
+  if(NOT NETREC_VM_HIL)
+    set_tests_properties(test_vm_hil PROPERTIES DISABLED TRUE)
+  endif()
+endif()
