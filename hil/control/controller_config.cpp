@@ -38,6 +38,7 @@ std::vector<std::string> validate(const ControllerConfig& c) {
   positive(e, "controller.profile.nominal_aircraft_speed_mps", p.nominal_aircraft_speed_mps);
   positive(e, "controller.profile.min_aircraft_speed_mps", p.min_aircraft_speed_mps);
   non_negative(e, "controller.profile.position_gain_per_s", p.position_gain_per_s);
+  non_negative(e, "controller.profile.speed_filter_s", p.speed_filter_s);
   if (e.empty() && !(p.nominal_aircraft_speed_mps * p.duration_s > p.distance_m)) {
     e.push_back("controller.profile: nominal_aircraft_speed_mps * duration_s must exceed distance_m "
                 "(the aircraft must start behind the net)");

@@ -29,6 +29,9 @@ struct ProfileConfig {
   double catch_point_m = 100.0;        // rc: along-track catch point in {p} (netrec)
   double nominal_aircraft_speed_mps = 15.0;  // for config validation and planning (§V)
   double min_aircraft_speed_mps = 8.0;       // below this the aircraft is not approaching (netrec)
+  // Time constant of the first-order filter on the aircraft's along-track speed used for r0
+  // (0 = raw). GNSS velocity noise of 0.1 m/s would move r0 by 1.2 m per sample (netrec).
+  double speed_filter_s = 1.0;
   // Along-track position feedback on the profile (1/s). The paper runs the profile open loop
   // (0); a small gain removes drift from velocity-tracking lag (netrec).
   double position_gain_per_s = 0.0;

@@ -54,6 +54,7 @@ struct RecoveryController::Impl {
   Eigen::Vector2d cross_hold_m = Eigen::Vector2d::Zero();  // cross-track target in CATCH/ABORT/END
   double along_cmd_mps = 0.0;                               // last along-track velocity command
   std::optional<double> last_t_s;
+  std::optional<double> aircraft_speed_mps;  // filtered along-track speed for r0
   std::array<std::optional<double>, 2> last_valid_wire_t_s;
 };
 
@@ -160,11 +161,22 @@ ControllerOutputs RecoveryController::step(const ControllerInputs& in) {
     aircraft_v_p = s.frame.vector_to_path(in.aircraft.velocity_ned_mps);
   }
 
-  // r0 follows the measured along-track speed until START (Fig. 6), then stays.
+  // r0 follows the (filtered) measured along-track speed until START (Fig. 6), then stays.
   const SupervisorState before = s.supervisor.state();
+  if (air.usable) {
+    const double raw = aircraft_v_p.x();
+    if (!s.aircraft_speed_mps) {
+      s.aircraft_speed_mps = raw;
+    } else if (dt > 0.0) {
+      const double tau = c.profile.speed_filter_s;
+      *s.aircraft_speed_mps += (tau > 0.0 ? dt / (tau + dt) : 1.0) * (raw - *s.aircraft_speed_mps);
+    }
+  } else {
+    s.aircraft_speed_mps.reset();  // restart the filter on the next usable sample
+  }
   if ((before == SupervisorState::STANDBY || before == SupervisorState::APPROACH || before == SupervisorState::INIT) &&
-      air.usable && aircraft_v_p.x() >= c.profile.min_aircraft_speed_mps) {
-    s.r0_m = solve_catch_timing(c.profile.catch_point_m, aircraft_v_p.x(), c.profile.duration_s, c.profile.distance_m,
+      s.aircraft_speed_mps && *s.aircraft_speed_mps >= c.profile.min_aircraft_speed_mps) {
+    s.r0_m = solve_catch_timing(c.profile.catch_point_m, *s.aircraft_speed_mps, c.profile.duration_s, c.profile.distance_m,
                                 c.profile.net_impact_speed_mps).r0_m;
   }
 

@@ -331,6 +331,33 @@ TEST(RecoveryController, ReplayIsBitIdentical) {
   EXPECT_EQ(ref.history().size(), b.history().size());
 }
 
+// GNSS velocity noise must not make r0 (and so the start of the profile) jump: the along-track
+// speed is low-passed (speed_filter_s = 1 s). Alternating 14.8 / 15.2 m/s moves a raw r0 by 4.8 m.
+TEST(RecoveryController, R0IgnoresSpeedNoise) {
+  for (double tau : {0.0, 1.0}) {
+    World w;
+    w.cfg.profile.speed_filter_s = tau;
+    w.air_p_path.x() = -1000.0;
+    RecoveryController ctrl(w.cfg);
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 400; ++k) {
+      w.air_v_path.x() = (k % 2) ? 14.8 : 15.2;
+      const ControllerOutputs out = ctrl.step(w.inputs());
+      if (k > 300) {
+        lo = std::min(lo, out.r0_m);
+        hi = std::max(hi, out.r0_m);
+      }
+      w.advance(out);
+    }
+    if (tau == 0.0) {
+      EXPECT_NEAR(hi - lo, 4.8, 1e-9);
+    } else {
+      EXPECT_LT(hi - lo, 0.1);  // first-order filter: ripple 4.8 * dt/(tau+dt) ~ 0.09 m
+      EXPECT_NEAR(0.5 * (hi + lo), 100.0 - 15.0 * 12.0, 0.1);
+    }
+  }
+}
+
 TEST(RecoveryController, RejectsInvalidConfig) {
   ControllerConfig c;
   c.profile.duration_s = -1.0;
