@@ -70,7 +70,8 @@ VehicleCheck check_vehicle(const VehicleInput& in, double t_s, const InputLimits
     return c;
   }
   if (!in.valid) {
-    c.fault = label + " input marked invalid by its source";
+    c.fault = label + " input marked invalid by its source (GNSS quality " + std::to_string(in.quality) + ", " +
+              quality_name(in.quality) + ")";
     return c;
   }
   const double age = t_s - in.t_s;

@@ -297,6 +297,24 @@ TEST(RecoveryController, AircraftRtkLossAbortsStart) {
   EXPECT_LT(out.velocity_path_mps.z(), 0.0);
 }
 
+TEST(RecoveryController, InvalidAircraftAbortsStartNamingTheQuality) {
+  World w;
+  RecoveryController ctrl(w.cfg);
+  ControllerOutputs out;
+  while (ctrl.state() != SupervisorState::START && w.t < 60.0) {
+    out = ctrl.step(w.inputs());
+    w.advance(out);
+  }
+  ASSERT_EQ(ctrl.state(), SupervisorState::START);
+  ControllerInputs in = w.inputs();
+  in.aircraft.valid = false;  // e.g. a GNSS source that invalidates fixes below RTK fixed
+  in.aircraft.quality = FIX_RTK_FLOAT;
+  out = ctrl.step(in);
+  ASSERT_EQ(out.transitions.size(), 1u);
+  EXPECT_EQ(out.transitions[0].reason, "aircraft input marked invalid by its source (GNSS quality 3, RTK float)");
+  expect_finite(out);
+}
+
 bool same_bits(const ControllerOutputs& a, const ControllerOutputs& b) {
   auto eq = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * 3) == 0; };
   for (size_t i = 0; i < 2; ++i) {
