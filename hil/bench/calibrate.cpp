@@ -25,11 +25,18 @@ std::string span(const Session& s, const Plateau& p) {
 }  // namespace
 
 std::optional<std::vector<double>> read_masses_file(const std::string& path, std::string& error) {
-  std::ifstream in(path);
-  if (!in) {
+  std::ifstream f(path);
+  if (!f) {
     error = path + ": cannot open masses file";
     return std::nullopt;
   }
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return parse_masses(ss.str(), path, error);
+}
+
+std::optional<std::vector<double>> parse_masses(const std::string& text, const std::string& path, std::string& error) {
+  std::istringstream in(text);
   std::vector<double> m;
   std::string line;
   int n = 0;

@@ -67,5 +67,7 @@ CalibrateResult calibrate(const Session& session, const CalibrateOptions& option
 // Masses file: one mass in kg per line, '#' comments, blank lines ignored; in the order they
 // are hung. nullopt and error naming the file and line otherwise.
 std::optional<std::vector<double>> read_masses_file(const std::string& path, std::string& error);
+// The same on text already read (pure; `source` names it in errors).
+std::optional<std::vector<double>> parse_masses(const std::string& text, const std::string& source, std::string& error);
 
 }  // namespace netrec::bench

@@ -174,6 +174,24 @@ std::optional<SimSourceOptions> parse_sim_url(std::string_view url, std::string&
       error = u + ": option " + key + " = '" + std::string(kv.substr(eq + 1)) + "' is not a number";
       return std::nullopt;
     }
+    // Same ranges as the TOML script (stimulus.cpp): no NaN/overflow can reach the firmware.
+    struct Range {
+      const char* key;
+      double lo, hi;
+    };
+    static const Range kRanges[] = {
+        {"capacity_n", 1e-3, 1e7},        {"gain_n_per_mv_per_v", 1e-6, 1e9}, {"offset_mv_per_v", -7.0, 7.0},
+        {"nonlinearity_pct_fs", -5.0, 5.0}, {"hysteresis_pct_fs", 0.0, 5.0},  {"noise_n", 0.0, 1e6},
+        {"drift_n_per_h", -1e6, 1e6},     {"gravity_mps2", 9.7, 9.9},         {"seed", 0.0, 1e15},
+        {"ringing_hz", 0.1, 400.0},       {"damping_ratio", 0.001, 0.99},     {"node", 1.0, 15.0},
+        {"start_us", 0.0, 1e15}};
+    for (const Range& r : kRanges) {
+      if (key == r.key && (v < r.lo || v > r.hi)) {
+        error = u + ": option " + key + " = " + std::string(kv.substr(eq + 1)) + " is outside [" +
+                std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
+        return std::nullopt;
+      }
+    }
     if (key == "capacity_n") t.capacity_n = v;
     else if (key == "gain_n_per_mv_per_v") t.gain_n_per_mv_per_v = v;
     else if (key == "offset_mv_per_v") t.offset_mv_per_v = v;

@@ -1,9 +1,13 @@
-// Fuzz target: the bench stimulus script parser (TOML) and the sim: URL query must reject any
-// input with an error message, never crash. Corpus: tests/bench_tool/data/*.toml.
+// Fuzz target: the bench stimulus script parser (TOML), the sim: URL query and the masses-file
+// parser must reject any input with an error message, never crash.
+// Corpus: tests/bench_tool/data (*.toml scripts, *.masses).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
+#include "calibrate.h"
+#include "sim_source.h"
 #include "stimulus.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -17,5 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } else if (error.empty()) {
     __builtin_trap();  // rejected without saying why
   }
+  if (!netrec::bench::parse_masses(text, "fuzz.masses", error) && error.empty()) __builtin_trap();
+  // The same bytes as a sim: URL query (first line only; no file is opened for "sim:?...").
+  const std::string q = text.substr(0, std::min<size_t>(text.find('\n'), 256));
+  error.clear();
+  if (!netrec::bench::parse_sim_url("sim:?" + q, error) && error.empty()) __builtin_trap();
   return 0;
 }
