@@ -190,8 +190,9 @@ struct MetricRule {
 constexpr MetricRule kRules[] = {{"impact_relative_speed_mps", true, 0.2},
                                  {"peak_tension_n", true, 5.0},
                                  {"miss_distance_m", true, 0.1},
-                                 {"min_vehicle_separation_m", false, 0.1},
-                                 {"real_time_factor", false, 1.0}};
+                                 {"min_vehicle_separation_m", false, 0.1}};
+// Not the real-time factor: it is wall time, and on a shared machine it moved 20-40 % between
+// two identical nightly runs; the compared metrics are deterministic per seed in lockstep.
 
 }  // namespace
 

@@ -160,8 +160,9 @@ TEST_F(CampaignCli, ShardsMergeToTheFullCampaign) {
 TEST_F(CampaignCli, TimeoutsCrashesAndBadInputAreErrors) {
   const fs::path c = dir_ / "c.toml";
   std::ofstream(dir_ / "base.toml") << "[fake]\nsleep_s = 0.0\nexit_code = 0\nno_summary = false\n";
-  std::ofstream(c) << "[campaign]\nname = 'x'\nbase_scenario = 'base.toml'\ntimeout_s = 1.5\n"
-                      "[[family]]\nname = 'slow'\n[family.set]\n'fake.sleep_s' = 30.0\n"
+  // The timeout leaves the other two runs (a Python start each) ample time on a loaded machine.
+  std::ofstream(c) << "[campaign]\nname = 'x'\nbase_scenario = 'base.toml'\ntimeout_s = 8\n"
+                      "[[family]]\nname = 'slow'\n[family.set]\n'fake.sleep_s' = 120.0\n"
                       "[[family]]\nname = 'crash'\n[family.set]\n'fake.exit_code' = 3\n"
                       "[[family]]\nname = 'silent'\n[family.set]\n'fake.no_summary' = true\n";
   const Result r = sh("--json run " + c.string() + " --out " + (dir_ / "o").string() + " -j 3 --no-plots --runner " + kFake, env_);
