@@ -2,3 +2,9 @@
 add_library(netrec_io conversions.cpp input_assembler.cpp controller_node.cpp sources.cpp log_driver.cpp)
 target_include_directories(netrec_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(netrec_io PUBLIC netrec_control netrec_lcmlog netrec_lcmtypes netrec_dataflash PRIVATE netrec_options)
+# CAN (candump/socketcan) and GNSS-file sources run the real drivers when they are built.
+if(TARGET netrec_tension_lcm AND TARGET netrec_gnss AND TARGET netrec_can)
+  target_sources(netrec_io PRIVATE driver_sources.cpp)
+  target_link_libraries(netrec_io PRIVATE netrec_tension_lcm netrec_gnss netrec_can netrec_geodesy)
+  target_compile_definitions(netrec_io PRIVATE NETREC_HAVE_DRIVER_SOURCES=1)
+endif()

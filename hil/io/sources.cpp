@@ -5,6 +5,9 @@
 #include "netrec/dataflash/dataflash_parser.h"
 #include "netrec/dataflash/dataflash_vehicle.h"
 #include "netrec/io/channels.h"
+#ifdef NETREC_HAVE_DRIVER_SOURCES
+#include "netrec/io/driver_sources.h"
+#endif
 #include "netrec/lcmlog/lcm_log_parser.h"
 
 namespace netrec::io {
@@ -130,6 +133,9 @@ std::unique_ptr<InputSource> open_source(const std::string& url) {
   const int vehicle = std::stoi(url_param(url, "vehicle", "0"));
   if (starts_with(base, "dataflash:")) return std::make_unique<DataFlashSource>(base.substr(10), vehicle);
   if (ends_with(base, ".bin") || ends_with(base, ".BIN")) return std::make_unique<DataFlashSource>(base, vehicle);
+#ifdef NETREC_HAVE_DRIVER_SOURCES
+  if (auto s = open_driver_source(url)) return s;
+#endif
   throw std::invalid_argument(url + ": unknown input source (expected lcm:, lcmlog:, dataflash:, candump:, socketcan://, ubx:, rtklib:, tcp://)");
 }
 

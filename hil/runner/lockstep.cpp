@@ -73,6 +73,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
     pipeline = make_driver_pipeline(sc, opt.can_url, sinks, err);
     if (!pipeline) throw ScenarioError(sc.path + ": hil.sensors = \"drivers\": " + err);
   }
+  pipeline->save_calibrations(opt.out_dir);
 
   ScoreConfig score_cfg;
   score_cfg.path = control::PathFrame(sc.controller.runway.origin_ned_m, sc.controller.runway.course_rad);

@@ -91,6 +91,7 @@ class DriverPipeline final : public SensorPipeline {
       fc.gimbal.sign1 = ec.a1_sign;
       fc.gimbal.sign2 = ec.a2_sign;
       frontends_[i] = std::make_unique<tension::TensionFrontend>(fc);
+      calibrations_[i] = fc.calibration;
     }
     const auto& o = sc.sim.world.origin;
     const auto& gc = sc.sim.sensors.gnss;
@@ -207,6 +208,13 @@ class DriverPipeline final : public SensorPipeline {
     }
   }
 
+  void save_calibrations(const std::string& dir) const override {
+    for (int i = 0; i < 2; ++i) {
+      std::string err;
+      const std::string p = dir + "/cal_wire" + std::to_string(i + 1) + ".json";
+      if (!tension::save_calibration(calibrations_[i], p, err)) throw std::runtime_error(p + ": " + err);
+    }
+  }
   PipelineStats stats() const override {
     PipelineStats s = stats_;
     for (const auto& d : decoders_) s.decode_errors += d.stats().decode_errors;
@@ -235,6 +243,7 @@ class DriverPipeline final : public SensorPipeline {
   std::unique_ptr<can::Transport> tx_, rx_;
   std::unique_ptr<fw::HostNode> nodes_[2];
   std::unique_ptr<tension::TensionFrontend> frontends_[2];
+  tension::LoadCellCalibration calibrations_[2];
   std::unique_ptr<gnss::PositionSource> positions_[3];
   gnss::GnssDecoder decoders_[3];
   std::optional<gnss::GnssFix> last_fix_[3];

@@ -39,3 +39,20 @@ TEST(ReplaySources, BadInputsAreUsageErrors) {
   EXPECT_EQ(sh(bin("netrec-replay") + " " + d.string() + " 2>/dev/null"), 2);  // no run.lcmlog
   EXPECT_EQ(sh(bin("netrec-controller") + " --source lcmlog:/nonexistent.lcmlog --no-publish 2>/dev/null"), 2);
 }
+
+TEST(ReplaySources, RawCandumpAndUbxFilesOfARunGoThroughTheDrivers) {
+  // The run's raw traffic (can.log, gnss_*.ubx) replayed through the tension and GNSS drivers
+  // gives exactly the samples the run's own pipeline produced.
+  const auto d = temp_dir("replay_raw");
+  const auto s = run("paper-nominal.toml", d, 1);
+  const std::string cal = "?cal1=" + (d / "cal_wire1.json").string() + "&cal2=" + (d / "cal_wire2.json").string();
+  std::string cmd = bin("netrec-controller") + " --config " + (d / "scenario.toml").string() + " --source 'candump:" +
+                    (d / "can.log").string() + cal + "'";
+  const char* veh[3] = {"fw", "mr1", "mr2"};
+  for (int v = 0; v < 3; ++v) cmd += " --source 'ubx:" + (d / ("gnss_" + std::string(veh[v]) + ".ubx")).string() + "?vehicle=" + std::to_string(v) + "'";
+  cmd += " --no-publish --json -q > " + (d / "ctl.json").string();
+  ASSERT_EQ(sh(cmd), 0);
+  const auto j = nlohmann::json::parse(slurp(d / "ctl.json"));
+  EXPECT_EQ(j["inputs"].get<int>(), s["pipeline"]["tension_samples"].get<int>() + s["pipeline"]["gnss_fixes"].get<int>());
+  EXPECT_EQ(j["source_errors"].get<int>(), 0);
+}

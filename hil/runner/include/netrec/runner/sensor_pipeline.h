@@ -56,6 +56,9 @@ class SensorPipeline {
   virtual void process(const sim::SensorBatch& batch, const sim::Truth& truth, std::vector<Emitted>& out) = 0;
   virtual PipelineStats stats() const = 0;
   virtual std::string describe() const = 0;
+  // Writes the driver calibrations used (cal_wire1.json, cal_wire2.json) into `dir`, so a replay
+  // of can.log decodes with the same calibration. No-op when there are none.
+  virtual void save_calibrations(const std::string& dir) const { (void)dir; }
 };
 
 std::unique_ptr<SensorPipeline> make_truth_pipeline(const Scenario& sc);
