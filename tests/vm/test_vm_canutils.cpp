@@ -211,18 +211,31 @@ TEST(CanUtils, OurLogReplaysWithCanplayerUnchanged) {
   auto rx = can::open_transport("socketcan://vcan0?fd=1&rcvbuf=4194304", err);
   ASSERT_TRUE(rx) << err;
   const pid_t cd = start_candump("vcan0", echo);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // candump binds (no sync frame: the log is compared whole)
+  // Wait until candump listens: 7FF#00 sync frames until one shows in its output (a fixed
+  // sleep was not enough in a starved guest). They are skipped on both sides below.
+  bool listening = false;
+  for (int i = 0; i < 100 && !listening; ++i) {
+    ASSERT_EQ(0, std::system("cansend vcan0 7FF#00"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    listening = file_contains(echo, " 7FF#00");
+  }
+  ASSERT_TRUE(listening) << "candump never started listening";
   ASSERT_EQ(0, std::system(("canplayer -I " + log + " -g 1 -t").c_str()));
+  auto is_sync = [](const can::Frame& f) {
+    return !f.extended && !f.fd && !f.remote && f.id == 0x7FF && f.len == 1 && f.data[0] == 0;
+  };
   for (size_t i = 0; i < frames.size(); ++i) {
     can::TimedFrame g;
-    ASSERT_TRUE(rx->receive(g, 3000).ok()) << "frame " << i << " of " << frames.size() << " not received";
+    do {
+      ASSERT_TRUE(rx->receive(g, 3000).ok()) << "frame " << i << " of " << frames.size() << " not received";
+    } while (is_sync(g.frame));
     ASSERT_EQ(g.frame, frames[i].frame) << "frame " << i << ": " << can::format_candump_line(frames[i]);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(cd, SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   // candump saw the same frames (its own timestamps): the frame text after the time is ours.
-  const auto ours = lines_of(log), theirs = lines_of(echo);
+  const auto ours = lines_of(log), theirs = without(lines_of(echo), "7FF#00");
   ASSERT_EQ(ours.size(), theirs.size());
   for (size_t i = 0; i < ours.size(); ++i)
     EXPECT_EQ(fdf_normalized(ours[i]).substr(20), fdf_normalized(theirs[i]).substr(20)) << "line " << i;
