@@ -34,10 +34,15 @@ echo "vcan0_up=$(cat /sys/class/net/vcan0/operstate)" >>"$NETREC_RUNNER_OUT/fact
 # host / is read-only in the guest
 if touch /usr/netrec-vm-ro-probe 2>/dev/null; then echo "root_ro=no"; else echo "root_ro=yes"; fi >>"$NETREC_RUNNER_OUT/facts"
 # can-utils as real peers on the guest's kernel
-( candump -n 1 -T 5000 vcan0 >"$NETREC_RUNNER_OUT/candump.txt" 2>&1 ) &
-sleep 0.5
-cansend vcan0 123#DEADBEEF
-wait
+# (resend until candump has its frame: a starved guest may take a while to start it)
+( candump -n 1 -T 20000 vcan0 >"$NETREC_RUNNER_OUT/candump.txt" 2>&1 ) &
+cd_pid=$!
+for i in $(seq 100); do
+  cansend vcan0 123#DEADBEEF
+  sleep 0.2
+  kill -0 $cd_pid 2>/dev/null || break
+done
+wait $cd_pid
 # direct mode of vcan-vm on a CAN-capable kernel (this guest's): private netns with its own vcan
 "$NETREC_VCAN_VM" --mode direct -- sh -c 'cat /sys/class/net/vcan0/mtu; ip -o link | wc -l' \
   >"$NETREC_RUNNER_OUT/direct.txt" 2>"$NETREC_RUNNER_OUT/direct.err"
