@@ -18,13 +18,15 @@ TEST(ReplayLogplayer, LcmLogplayerIntoASeparateController) {
   const auto summary = run("paper-nominal.toml", d, 1);
   ASSERT_TRUE(summary["caught"].get<bool>());
   const std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  // A large receive buffer: a loaded machine must not drop datagrams while the controller is
+  // descheduled (the kernel drops multicast silently when the socket buffer is full).
   // Only the inputs are played; the controller publishes under REPLAY_ to keep apart from any
   // recorded outputs. The controller steps on the sample times (--clock header).
   const auto script = d / "play.sh";
   std::ofstream(script) << "set -e\nip link set lo up\nip route add 224.0.0.0/4 dev lo\n"
                         << bin("netrec-controller") << " --config " << (d / "scenario.toml").string() << " --source 'lcm:" << url
-                        << "' --lcm-url '" << url << "' --clock header --channel-prefix REPLAY_ --json -q > " << (d / "ctl.json").string()
-                        << " &\nctl=$!\nsleep 0.5\nlcm-logplayer -s 5 -e '^(STATE|GNSS|TENSION)_.*' -l '" << url << "' "
+                        << "&recv_buf_size=8388608' --lcm-url '" << url << "' --clock header --channel-prefix REPLAY_ --json -q > " << (d / "ctl.json").string()
+                        << " &\nctl=$!\nsleep 0.5\nlcm-logplayer -s 3 -e '^(STATE|GNSS|TENSION)_.*' -l '" << url << "' "
                         << (d / "run.lcmlog").string() << " >/dev/null\nsleep 0.5\nkill -TERM $ctl\nwait $ctl\n";
   ASSERT_EQ(sh("timeout 60 unshare -n sh " + script.string() + " 2>" + (d / "err.txt").string()), 0) << slurp(d / "err.txt");
   const auto j = nlohmann::json::parse(slurp(d / "ctl.json"));
