@@ -76,10 +76,10 @@ TEST(Candump, FormatsExactlyLikeCandump) {
   fd.data[0] = 0xAB;
   fd.data[1] = 0x01;
   f.frame = fd;
-  EXPECT_EQ(format_candump_line(f), "(0000000000.000005) can1 07A##1AB01");
+  EXPECT_EQ(format_candump_line(f), "(0000000000.000005) can1 07A##5AB01");
   // Round trip of every kind.
   for (const char* line : {"(1543509533.000838) can0 10FDA300#FFFF07FFFFFFFFFF", "(0000000001.000000) can0 7FF#R",
-                           "(0000000001.000000) can0 123##0", "(0000000001.000000) can0 20000080#0000000000000000"})
+                           "(0000000001.000000) can0 123##4", "(0000000001.000000) can0 20000080#0000000000000000"})
     EXPECT_EQ(format_candump_line(parse_ok(line)), line);
 }
 

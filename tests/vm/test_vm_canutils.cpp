@@ -241,10 +241,9 @@ TEST(CanUtils, OurLogReplaysWithCanplayerUnchanged) {
     EXPECT_EQ(fdf_normalized(ours[i]).substr(20), fdf_normalized(theirs[i]).substr(20)) << "line " << i;
 }
 
-// Strict: the flags digit our writer gives a received CAN FD frame equals candump's.
-// DISABLED until drivers/can's writer sets the FDF bit (finding 1 of /work/notes/vm-to-can.md:
-// ours "321##1DEADBEEF", candump "321##5DEADBEEF"); run with --gtest_also_run_disabled_tests.
-TEST(CanUtils, DISABLED_FdFlagsDigitMatchesCandump) {
+// Strict: the flags digit our writer gives a received CAN FD frame equals candump's (the writer
+// sets CANFD_FDF like the kernel >= 6.0 does: "321##5DEADBEEF" for a BRS frame).
+TEST(CanUtils, FdFlagsDigitMatchesCandump) {
   Dir d;
   const std::string ours = d / "ours.log", theirs = d / "candump.log";
   const pid_t cd = start_candump("vcan0", theirs);

@@ -209,8 +209,11 @@ std::string format_candump_line(const TimedFrame& tf) {
   s += '#';
   static const char* hex = "0123456789ABCDEF";
   if (f.fd) {
+    // Flags nibble as candump writes it: since Linux 6.0 the kernel sets CANFD_FDF (0x4) on
+    // every CAN FD frame it delivers and can-utils prints the flags as received, so a BRS frame
+    // is "##5". The reader accepts any nibble (older logs say "##1").
     s += '#';
-    s += hex[(f.brs ? 1 : 0) | (f.esi ? 2 : 0)];
+    s += hex[4 | (f.brs ? 1 : 0) | (f.esi ? 2 : 0)];
   } else if (f.remote) {
     s += 'R';
     if (f.len > 0 && f.len <= 8) s += hex[f.len];
