@@ -3,8 +3,12 @@
 # One GoogleTest executable = one CTest test (gtest runs all its cases; a failing case fails it).
 # Every test sees NETREC_TEST_DATA (third-party files, read in place) and NETREC_PYTHON.
 # Tests that need the data and do not find it call GTEST_SKIP() with the reason; a test binary
-# in which nothing passed and something was skipped counts as skipped in the CTest summary.
+# in which nothing passed and something was skipped exits 77 (netrec_gtest_main) and counts as
+# skipped in the CTest summary; any failure still fails it.
 include(GoogleTest)
+# main() for every test binary: exits 77 (SKIP_RETURN_CODE) when all cases were skipped.
+add_library(netrec_gtest_main STATIC ${CMAKE_SOURCE_DIR}/tests/gtest_main/netrec_gtest_main.cpp)
+target_link_libraries(netrec_gtest_main PUBLIC GTest::gtest)
 function(netrec_add_gtest)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   if(NOT T_LABELS)
@@ -14,13 +18,13 @@ function(netrec_add_gtest)
     set(T_TIMEOUT 300)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock netrec_options)
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest netrec_gtest_main GTest::gmock netrec_options)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
     NETREC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" NETREC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_test(NAME ${T_NAME} COMMAND ${T_NAME} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-    SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests"
+    SKIP_RETURN_CODE 77
     ENVIRONMENT "NETREC_TEST_DATA=${NETREC_TEST_DATA};NETREC_PYTHON=${NETREC_PYTHON};NETREC_BIN=${CMAKE_BINARY_DIR}/bin;${T_ENV}")
 endfunction()
 

@@ -39,15 +39,14 @@ add_dependencies(test_netrec_log netrec-log)
 # SocketCAN against a real kernel (label vm): through scripts/vcan-vm (direct on a CAN-capable
 # host, else a qemu guest; exit 77 = cannot run here -> skipped). Same invocation as tests/vm.
 add_executable(test_can_socketcan_vcan test_socketcan_vcan.cpp)
-target_link_libraries(test_can_socketcan_vcan PRIVATE netrec_can GTest::gtest GTest::gtest_main netrec_options)
+target_link_libraries(test_can_socketcan_vcan PRIVATE netrec_can GTest::gtest netrec_gtest_main netrec_options)
 set_target_properties(test_can_socketcan_vcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 if(EXISTS ${CMAKE_SOURCE_DIR}/scripts/vcan-vm)
   add_test(NAME test_can_socketcan_vcan
            COMMAND ${CMAKE_SOURCE_DIR}/scripts/vcan-vm --skip-code 77 --cache ${CMAKE_BINARY_DIR}/vm
                    --work ${CMAKE_BINARY_DIR} --cpus 2 --timeout 80 -- $<TARGET_FILE:test_can_socketcan_vcan>
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(test_can_socketcan_vcan PROPERTIES LABELS vm TIMEOUT 90 SKIP_RETURN_CODE 77 PROCESSORS 2
-                       SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+  set_tests_properties(test_can_socketcan_vcan PROPERTIES LABELS vm TIMEOUT 90 SKIP_RETURN_CODE 77 PROCESSORS 2)
 endif()
 netrec_add_fuzzer(NAME fuzz_dbc_parser SOURCES fuzz_dbc_parser.cpp LIBS netrec_can
                   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus_dbc)

@@ -23,7 +23,7 @@ function(netrec_vm_test)
     set(T_CPUS 2)
   endif()
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest netrec_gtest_main GTest::gmock
                                           Threads::Threads netrec_options)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${T_NAME} PRIVATE
@@ -36,7 +36,6 @@ function(netrec_vm_test)
            WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   set_tests_properties(${T_NAME} PROPERTIES LABELS vm TIMEOUT ${T_TIMEOUT} SKIP_RETURN_CODE 77
     PROCESSORS ${T_CPUS}
-    SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests"
     ENVIRONMENT "${NETREC_VM_ENV}")
 endfunction()
 
