@@ -12,6 +12,7 @@
 // scale and the firmware's would show up as a calibration, not as a wrong force.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <stdexcept>
 
 #include "netrec/can/candump.h"
@@ -176,19 +177,19 @@ class DriverPipeline final : public SensorPipeline {
       }
       ++stats_.can_frames;
       if (sinks_.can) sinks_.can(can::format_candump_line(tf) + "\n");
-      // Drain the receiver after every frame so each sample is stamped with its own frame.
-      can::TimedFrame rx;
-      while (rx_->receive(rx, 0).ok()) {
-        if (!inproc_) rx.t_us = tf.t_us;  // lockstep over a real bus: keep the simulated clock
-        for (int i = 0; i < 2; ++i) {
-          if (!frontends_[i]->feed(rx)) continue;
-          if (frontends_[i]->take_new_sample()) {
-            const auto w = frontends_[i]->sample(rx.t_us);
-            const auto m = tension::to_lcm(w, static_cast<int8_t>(i + 1), "can0/node" + std::to_string(i + 1), seq_wire_[i]++);
-            out.push_back({rx.t_us, io::tension_channel(i), lcmlog::encode(m)});
-            ++stats_.tension_samples;
-          }
-        }
+      // Over a real bus the kernel may deliver a frame later than the next send (softirq
+      // deferred under load): remember the simulated send time of every frame in bus order and
+      // stamp each received frame with its own, not with the frame just sent.
+      if (!inproc_) sent_t_us_.push_back(tf.t_us);
+      drain_receiver(0, out);
+    }
+    // A real bus: wait (bounded) for the frames still in flight, so none is left for the next
+    // step; the in-process bus delivers synchronously.
+    if (!inproc_) {
+      for (int tries = 0; !sent_t_us_.empty() && tries < 50; ++tries) drain_receiver(2, out);
+      if (!sent_t_us_.empty()) {
+        stats_.decode_errors += sent_t_us_.size();  // lost on the bus: counted, never invented
+        sent_t_us_.clear();
       }
     }
     pending_tx_.clear();
@@ -205,6 +206,28 @@ class DriverPipeline final : public SensorPipeline {
     }
     for (int v = 0; v < 3; ++v) {
       if (auto fix = positions_[v]->poll(truth.t_s)) emit_fix(v, *fix, t_now, out);
+    }
+  }
+
+  // Reads every frame available within timeout_ms into the tension frontends.
+  void drain_receiver(int timeout_ms, std::vector<Emitted>& out) {
+    can::TimedFrame rx;
+    while (rx_->receive(rx, timeout_ms).ok()) {
+      if (!inproc_) {
+        if (sent_t_us_.empty()) continue;  // not one of ours (another node on the bus)
+        rx.t_us = sent_t_us_.front();     // lockstep over a real bus: keep the simulated clock
+        sent_t_us_.pop_front();
+      }
+      for (int i = 0; i < 2; ++i) {
+        if (!frontends_[i]->feed(rx)) continue;
+        if (frontends_[i]->take_new_sample()) {
+          const auto w = frontends_[i]->sample(rx.t_us);
+          const auto m = tension::to_lcm(w, static_cast<int8_t>(i + 1), "can0/node" + std::to_string(i + 1), seq_wire_[i]++);
+          out.push_back({rx.t_us, io::tension_channel(i), lcmlog::encode(m)});
+          ++stats_.tension_samples;
+        }
+      }
+      timeout_ms = 0;
     }
   }
 
@@ -249,6 +272,7 @@ class DriverPipeline final : public SensorPipeline {
   std::optional<gnss::GnssFix> last_fix_[3];
   std::vector<gnss::DecodedMessage> decoded_;
   std::vector<can::TimedFrame> pending_tx_;
+  std::deque<int64_t> sent_t_us_;  // real bus only: send times of frames not yet received
   int64_t seq_state_[2] = {0, 0};
   int64_t seq_wire_[2] = {0, 0};
   PipelineStats stats_;
