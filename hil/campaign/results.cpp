@@ -42,8 +42,10 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
 
 nlohmann::json params_to_json(const std::vector<std::pair<std::string, Value>>& overrides) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& [k, v] : overrides) {
-    std::visit([&](const auto& x) { j[k] = x; }, v);
+  for (const auto& kv : overrides) {
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const std::string& k = kv.first;
+    std::visit([&](const auto& x) { j[k] = x; }, kv.second);
   }
   return j;
 }
