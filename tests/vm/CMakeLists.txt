@@ -77,10 +77,11 @@ endif()
 if(TARGET netrec-hil)
   # The paper's catch with the sensor nodes' frames crossing vcan0 (lockstep; and --realtime when
   # netrec-sim / netrec-controller are built), against the in-process reference run.
-  # Under TCG the catch takes ~10+ min (Bullet's floating point ~50x slower than native, plus
-  # ~3 ms per CAN frame in the lockstep drain), beyond the vm budget: opt in with
-  # -DNETREC_VM_HIL=ON (nightly); otherwise CTest lists it as Disabled.
-  option(NETREC_VM_HIL "Run test_vm_hil (the HIL catch over vcan0 in the VM, ~10+ min)" OFF)
+  # Measured on an idle 2-core machine under TCG: lockstep over vcan0 2 min 44 s (byte-identical
+  # to the in-process run), --realtime over vcan0 1 min 25 s (caught, but TCG keeps only ~0.36x
+  # real time). Under heavy load the lockstep part took ~9 min. -DNETREC_VM_HIL=OFF lists it as
+  # Disabled.
+  option(NETREC_VM_HIL "Run test_vm_hil (the HIL catch over vcan0 in the VM, ~4-10 min)" ON)
   netrec_vm_script_test(NAME test_vm_hil SCRIPT test_vm_hil.sh TIMEOUT 1800)
   set_property(TEST test_vm_hil APPEND PROPERTY ENVIRONMENT "NETREC_VM_HIL_TIMEOUT=1500")
   if(NOT NETREC_VM_HIL)

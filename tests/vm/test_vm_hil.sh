@@ -65,6 +65,10 @@ EOF
 if [ -s "$work/vcan.json" ] && [ -s "$work/inproc.json" ]; then
   check "catch succeeds over vcan0, as in-process, and no tension sample is lost crossing the kernel" \
     '"$py" "$work/cmp.py" "$work/inproc.json" "$work/vcan.json"'
+  # Lockstep is deterministic whatever the bus: every CAN frame and every LCM message of the run
+  # over the real kernel must equal the in-process run's, byte for byte.
+  check "can.log over vcan0 byte-identical to the in-process run" 'cmp "$work/inproc/can.log" "$work/vcan/can.log"'
+  check "run.lcmlog over vcan0 byte-identical to the in-process run" 'cmp "$work/inproc/run.lcmlog" "$work/vcan/run.lcmlog"'
 else
   check "both runs wrote a summary" false
 fi
