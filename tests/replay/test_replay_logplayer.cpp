@@ -29,7 +29,7 @@ TEST(ReplayLogplayer, LcmLogplayerIntoASeparateController) {
   std::ofstream(script) << "set -e\nip link set lo up\nip route add 224.0.0.0/4 dev lo\n"
                         << bin("netrec-controller") << " --config " << (d / "scenario.toml").string() << " --source 'lcm:" << url
                         << "&recv_buf_size=8388608' --lcm-url '" << url << "' --clock header --channel-prefix REPLAY_ --json -q > " << (d / "ctl.json").string()
-                        << " &\nctl=$!\nsleep 0.5\nlcm-logplayer -s 3 -e '^(STATE|GNSS|TENSION)_.*' -l '" << url << "' "
+                        << " &\nctl=$!\nsleep 0.5\nlcm-logplayer -s 1 -e '^(STATE|GNSS|TENSION)_.*' -l '" << url << "' "
                         << (d / "run.lcmlog").string() << " >/dev/null\nsleep 0.5\nkill -TERM $ctl\nwait $ctl\n";
   ASSERT_EQ(sh("timeout 60 unshare -n sh " + script.string() + " 2>" + (d / "err.txt").string()), 0) << slurp(d / "err.txt");
   const auto j = nlohmann::json::parse(slurp(d / "ctl.json"));
@@ -54,9 +54,16 @@ TEST(ReplayLogplayer, LcmLogplayerIntoASeparateController) {
                 static_cast<unsigned long long>(played - received), static_cast<unsigned long long>(played));
   }
   // Its START (and CATCH) happen at the recorded run's times (to a controller period or two).
+  // A lost GNSS/state datagram can move START by up to one 10 Hz GNSS period, and what follows a
+  // loss (the CATCH time) is only compared when nothing was lost.
+  const bool lossless = received == played;
   for (const auto& rec : summary["supervisor_states"]) {
     for (const auto& got : j["supervisor_states"]) {
-      if (got[1] == rec[1] && (rec[1] == "START" || rec[1] == "CATCH")) {
+      if (got[1] != rec[1]) continue;
+      if (rec[1] == "START") {
+        EXPECT_NEAR(got[0].get<double>(), rec[0].get<double>(), lossless ? 0.05 : 0.25) << rec[1];
+      }
+      if (rec[1] == "CATCH" && lossless) {
         EXPECT_NEAR(got[0].get<double>(), rec[0].get<double>(), 0.05) << rec[1];
       }
     }
