@@ -10,6 +10,9 @@
 //       cell's anti-alias path, impulse, steady vertical tension; docs/PERFORMANCE.md)
 //   netrec-sim-bench --convergence --nets 11x7,21x13 --hysteresis-loss 0.5 --seeds 1,2,3
 //       # the same with the knotted twine's hysteresis switched on, over seeds
+//   netrec-sim-bench --convergence --nets 21x13 --perturb-m 0,1e-9,1e-6,1e-3
+//       # the same catch with the aircraft's start moved sideways by each offset: how much a
+//       # perturbation far below any resolution moves the peak (the arrest vs the later snaps)
 //   netrec-sim-bench --paced 1 --duration 20    # real-time pacing: overruns, jitter
 // Figures are CPU time of this process (getrusage), so other load on the machine inflates them
 // less than wall time would; both are printed.
@@ -73,8 +76,9 @@ Result run(int nx, int ny, double rate_hz, double sim_s, bool rigid, double hyst
 
 // Convergence: each (net, rate) catch until the swing settles, with the metered figures.
 nlohmann::json run_convergence(int nx, int ny, double rate_hz, const std::string& trace_path, std::uint64_t seed,
-                               double hysteresis_loss) {
+                               double hysteresis_loss, double perturb_m) {
   netrec::sim::SimConfig cfg;
+  cfg.aircraft.start_ned_m[1] += perturb_m;  // sideways, across the runway
   if (hysteresis_loss >= 0) cfg.net.material.hysteresis_loss = hysteresis_loss;
   cfg.net.nodes_across = nx;
   cfg.net.nodes_down = ny;
@@ -83,7 +87,8 @@ nlohmann::json run_convergence(int nx, int ny, double rate_hz, const std::string
   std::FILE* trace = nullptr;
   if (!trace_path.empty()) {
     const std::string path = trace_path + "-" + std::to_string(nx) + "x" + std::to_string(ny) + "-" +
-                             std::to_string(static_cast<int>(rate_hz)) + "-s" + std::to_string(seed) + ".csv";
+                             std::to_string(static_cast<int>(rate_hz)) + "-s" + std::to_string(seed) +
+                             (perturb_m != 0.0 ? "-dy" + std::to_string(perturb_m) : std::string()) + ".csv";
     trace = std::fopen(path.c_str(), "w");
     if (trace == nullptr) throw std::runtime_error("cannot write " + path);
     std::fprintf(trace, "t_s,tension0_n,tension1_n,fz0_n,fz1_n,aircraft_vx_mps,aircraft_vz_mps,net_vx_mps,mr0_x_m,mr0_z_m,"
@@ -107,6 +112,10 @@ nlohmann::json run_convergence(int nx, int ny, double rate_hz, const std::string
           {"hysteresis_loss", cfg.net.material.hysteresis_loss}, {"caught", m.caught},
           {"peak_tension_n", {m.peak_tension_n[0], m.peak_tension_n[1]}},
           {"peak_tension_filtered_n", {m.peak_tension_filtered_n[0], m.peak_tension_filtered_n[1]}},
+          {"perturb_m", perturb_m},
+          {"arrest_peak_tension_n", {m.arrest_peak_tension_n[0], m.arrest_peak_tension_n[1]}},
+          {"arrest_peak_tension_filtered_n", {m.arrest_peak_tension_filtered_n[0], m.arrest_peak_tension_filtered_n[1]}},
+          {"arrest_end_s", m.arrest_end_s},
           {"net_impulse_ns", m.net_impulse_ns}, {"model_impulse_ns", m.model_impulse_ns}, {"impact_dt_s", m.impact_dt_s},
           {"steady_vertical_n", {m.steady_vertical_n[0], m.steady_vertical_n[1]}}, {"settled", m.settled},
           {"settled_t_s", m.settled_t_s}, {"sim_s", m.sim_s}, {"cpu_s", cpu}, {"rtf_cpu", m.sim_s / cpu}};
@@ -170,6 +179,10 @@ int main(int argc, char** argv) {
   app.add_option("--hysteresis-loss", hysteresis_loss, "net.material.hysteresis_loss instead of the default (the "
                                                        "sensitivity table of docs/SIMULATOR.md)")
       ->check(CLI::Range(0.0, 0.6));
+  std::vector<double> perturb{0.0};
+  app.add_option("--perturb-m", perturb, "with --convergence: run each catch once per sideways offset of the "
+                                         "aircraft's start, m")
+      ->delimiter(',')->check(CLI::Range(-1.0, 1.0))->capture_default_str();
   app.add_option("--trace", trace, "with --convergence: write every physics step's wire tensions and body states "
                                    "to PREFIX-NETxNET-RATE.csv");
   app.add_option("--duration", sim_s, "simulated seconds (the catch happens at ~12 s)")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
@@ -190,24 +203,26 @@ int main(int argc, char** argv) {
   nlohmann::json out = nlohmann::json::array();
   if (convergence) {
     if (!json)
-      std::printf("%-7s %6s %4s %17s %17s %9s %9s %17s %8s %8s\n", "net", "rate", "seed", "peak raw [N]", "peak filt. [N]",
-                  "J [N s]", "dt [s]", "steady z [N]", "settled", "cpu RTF");
+      std::printf("%-7s %6s %4s %8s %17s %17s %17s %6s %9s %9s %17s %8s %8s\n", "net", "rate", "seed", "dy [m]", "peak raw [N]",
+                  "peak filt. [N]", "arrest raw [N]", "end", "J [N s]", "dt [s]", "steady z [N]", "settled", "cpu RTF");
     for (const auto& [nx, ny] : net_list)
       for (double r : rates)
-        for (std::uint64_t seed : seeds) {
-          std::fprintf(stderr, "running %dx%d at %.0f Hz, seed %llu, until settled ...\n", nx, ny, r,
-                       static_cast<unsigned long long>(seed));
-          const nlohmann::json c = run_convergence(nx, ny, r, trace, seed, hysteresis_loss);
-          out.push_back(c);
-          if (!json)
-            std::printf("%-7s %6.0f %4llu %8.2f %8.2f %8.2f %8.2f %9.3f %9.3f %8.3f %8.3f %5s@%.0fs %7.1fx\n",
-                        c["net"].get<std::string>().c_str(), r, static_cast<unsigned long long>(seed), c["peak_tension_n"][0].get<double>(),
-                        c["peak_tension_n"][1].get<double>(), c["peak_tension_filtered_n"][0].get<double>(),
-                        c["peak_tension_filtered_n"][1].get<double>(), c["net_impulse_ns"].get<double>(),
-                        c["impact_dt_s"].get<double>(), c["steady_vertical_n"][0].get<double>(),
-                        c["steady_vertical_n"][1].get<double>(), c["settled"].get<bool>() ? "yes" : "no",
-                        c["settled_t_s"].get<double>(), c["rtf_cpu"].get<double>());
-        }
+        for (std::uint64_t seed : seeds)
+          for (double dy : perturb) {
+            std::fprintf(stderr, "running %dx%d at %.0f Hz, seed %llu, offset %g m, until settled ...\n", nx, ny, r,
+                         static_cast<unsigned long long>(seed), dy);
+            const nlohmann::json c = run_convergence(nx, ny, r, trace, seed, hysteresis_loss, dy);
+            out.push_back(c);
+            if (!json)
+              std::printf("%-7s %6.0f %4llu %8.1e %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6.3f %9.3f %9.3f %8.3f %8.3f %5s@%.0fs %7.1fx\n",
+                          c["net"].get<std::string>().c_str(), r, static_cast<unsigned long long>(seed), dy, c["peak_tension_n"][0].get<double>(),
+                          c["peak_tension_n"][1].get<double>(), c["peak_tension_filtered_n"][0].get<double>(),
+                          c["peak_tension_filtered_n"][1].get<double>(), c["arrest_peak_tension_n"][0].get<double>(),
+                          c["arrest_peak_tension_n"][1].get<double>(), c["arrest_end_s"].get<double>(), c["net_impulse_ns"].get<double>(),
+                          c["impact_dt_s"].get<double>(), c["steady_vertical_n"][0].get<double>(),
+                          c["steady_vertical_n"][1].get<double>(), c["settled"].get<bool>() ? "yes" : "no",
+                          c["settled_t_s"].get<double>(), c["rtf_cpu"].get<double>());
+          }
     if (json) std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }

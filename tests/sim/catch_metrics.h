@@ -2,7 +2,11 @@
 // "Convergence"): the peak wire tension raw and after the load cell's anti-alias path (the
 // ADC's conversion average over 1 / rate_sps, then the node firmware's FIR, fw::Decimator), the
 // impulse on the net, and the steady vertical tension per wire once the swing has settled
-// (two consecutive 2 s windows within 0.5 %), with whether it settled.
+// (two consecutive 2 s windows within 0.5 %), with whether it settled. Also the peak of the
+// ARREST alone (the first snap: from the first hook until the aircraft first stops moving ahead
+// of the formation, i.e. the net's first maximum stretch, + kArrestGraceS for the filter's delay),
+// apart from the whole run's peak, which after the arrest can be a later snap of the aircraft
+// thrown about in the net (docs/SIMULATOR.md "Convergence").
 #pragma once
 
 #include <algorithm>
@@ -23,6 +27,9 @@ struct CatchMetrics {
   bool finite = true;
   double peak_tension_n[2] = {0, 0};           // raw truth, every physics step
   double peak_tension_filtered_n[2] = {0, 0};  // after the load cell's conversion + firmware FIR
+  double arrest_peak_tension_n[2] = {0, 0};           // raw, during the arrest (first snap)
+  double arrest_peak_tension_filtered_n[2] = {0, 0};  // filtered, during the arrest
+  double arrest_end_s = -1;                           // after the first hook; -1 = not arrested
   double net_impulse_ns = 0;                   // |simulated m_n (v_n+ - v_n-)| (truth.impact)
   double model_impulse_ns = 0;                 // eq. 25 at the simulated dt
   double impact_dt_s = 0;
@@ -34,13 +41,17 @@ struct CatchMetrics {
 
 class CatchMeter {
  public:
-  explicit CatchMeter(const SimConfig& cfg) : lc_rate_sps_(cfg.sensors.load_cell.rate_sps) {}
+  explicit CatchMeter(const SimConfig& cfg)
+      : lc_rate_sps_(cfg.sensors.load_cell.rate_sps),
+        course_{std::cos(cfg.aircraft.course_deg * kDegToRad), std::sin(cfg.aircraft.course_deg * kDegToRad)} {}
 
   // After every World::step() (one physics step).
   void observe(const Truth& t) {
     m_.finite &= t.finite;
+    const bool in_arrest = in_arrest_phase(t);
     for (int i = 0; i < 2; ++i) {
       m_.peak_tension_n[i] = std::max(m_.peak_tension_n[i], t.wires[i].tension_n);
+      if (in_arrest) m_.arrest_peak_tension_n[i] = std::max(m_.arrest_peak_tension_n[i], t.wires[i].tension_n);
       conv_sum_[i] += t.wires[i].tension_n;
     }
     ++conv_n_;
@@ -50,8 +61,10 @@ class CatchMeter {
         // The FIR works on integers like the node's ADC codes: feed milli-newtons.
         std::int32_t out = 0;
         const auto mn = static_cast<std::int32_t>(std::lround(1000.0 * conv_sum_[i] / conv_n_));
-        if (fir_[i].push(mn, false, out) && !fir_[i].settling())
+        if (fir_[i].push(mn, false, out) && !fir_[i].settling()) {
           m_.peak_tension_filtered_n[i] = std::max(m_.peak_tension_filtered_n[i], 1e-3 * out);
+          if (in_arrest) m_.arrest_peak_tension_filtered_n[i] = std::max(m_.arrest_peak_tension_filtered_n[i], 1e-3 * out);
+        }
         conv_sum_[i] = 0;
       }
       conv_n_ = 0;
@@ -95,9 +108,29 @@ class CatchMeter {
 
   static constexpr double kWindowS = 2.0;
   static constexpr double kSettleTolerance = 0.005;
+  // After the aircraft's first rest relative to the formation: the FIR's group delay (~1 ms at
+  // 2 kSPS) and the ADC's conversion average, with margin.
+  static constexpr double kArrestGraceS = 0.02;
 
  private:
+  static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+  // From the first hook until kArrestGraceS after the aircraft's along-course velocity first drops
+  // to the formation's (the mean of the two multirotors'): the net's first maximum stretch.
+  bool in_arrest_phase(const Truth& t) {
+    if (t.first_hook_t_s < 0) return false;
+    const double since_hook_s = t.t_s - t.first_hook_t_s;
+    if (m_.arrest_end_s < 0) {
+      auto along = [&](const std::array<double, 3>& v) { return course_[0] * v[0] + course_[1] * v[1]; };
+      const double formation = 0.5 * (along(t.multirotors[0].velocity_ned_mps) + along(t.multirotors[1].velocity_ned_mps));
+      if (along(t.aircraft.velocity_ned_mps) <= formation) m_.arrest_end_s = since_hook_s;
+      return true;
+    }
+    return since_hook_s <= m_.arrest_end_s + kArrestGraceS;
+  }
+
   double lc_rate_sps_;
+  std::array<double, 2> course_;  // unit vector of the runway, north/east
   CatchMetrics m_;
   fw::Decimator fir_[2]{fw::Decimator(2), fw::Decimator(2)};  // the node default (node_config.h)
   double conv_sum_[2] = {0, 0};
