@@ -60,6 +60,7 @@ void WaveOffCommander::on_ack(const mavlink_command_ack_t& ack, int64_t now_us) 
   if (ack.command != command_of(step_)) return;
   if (ack.result == MAV_RESULT_IN_PROGRESS) {
     waiting_final_ = true;
+    next_us_ = now_us + opt_.in_progress_timeout_us;  // the final result's deadline
     return;
   }
   const bool ok = ack.result == MAV_RESULT_ACCEPTED;
@@ -75,8 +76,8 @@ void WaveOffCommander::on_ack(const mavlink_command_ack_t& ack, int64_t now_us) 
 
 std::optional<MavlinkCommand> WaveOffCommander::due(int64_t now_us) {
   if (step_ == Step::idle || step_ == Step::done || step_ == Step::failed) return std::nullopt;
-  if (waiting_final_ || now_us < next_us_) return std::nullopt;
-  if (tries_ >= opt_.attempts) {
+  if (now_us < next_us_) return std::nullopt;
+  if (tries_ >= opt_.attempts || waiting_final_) {  // retries used up, or no final result in time
     outcome_ += std::string(to_string(step_)) + " unanswered";
     if (step_ == Step::reposition) {
       outcome_ += "; ";

@@ -420,6 +420,32 @@ TEST(WaveOffCommander, RefusedOrUnansweredRepositionFallsBackToGoAround) {
     EXPECT_EQ(w.step(), io::WaveOffCommander::Step::go_around);
   }
   {
+    // IN_PROGRESS, then silence: not resent while waiting, and after in_progress_timeout_us the
+    // reposition counts as unanswered and the go-around follows.
+    io::WaveOffCommander w({});
+    w.on_position(aircraft_at(63.4305, 10.3951, 117.4, 17.4));
+    w.start({15.0, 4.0, 0.0}, 0);
+    ASSERT_TRUE(w.due(0));
+    w.on_ack(ack_of(MAV_CMD_DO_REPOSITION, MAV_RESULT_IN_PROGRESS), 20000);
+    for (int64_t t = 20000; t < 1020000; t += 10000) EXPECT_FALSE(w.due(t)) << t;
+    const auto c = w.due(1020000);
+    ASSERT_TRUE(c && !c->is_int);
+    EXPECT_EQ(c->long_cmd.command, MAV_CMD_DO_GO_AROUND);
+    EXPECT_EQ(w.outcome(), "reposition unanswered; ");
+  }
+  {
+    // IN_PROGRESS, then the final ACCEPTED in time: the climb rate follows as usual.
+    io::WaveOffCommander w({});
+    w.on_position(aircraft_at(63.4305, 10.3951, 117.4, 17.4));
+    w.start({15.0, 4.0, 0.0}, 0);
+    ASSERT_TRUE(w.due(0));
+    w.on_ack(ack_of(MAV_CMD_DO_REPOSITION, MAV_RESULT_IN_PROGRESS), 20000);
+    w.on_ack(ack_of(MAV_CMD_DO_REPOSITION, MAV_RESULT_ACCEPTED), 500000);
+    const auto c = w.due(500000);
+    ASSERT_TRUE(c && c->is_int);
+    EXPECT_EQ(c->int_cmd.command, MAV_CMD_GUIDED_CHANGE_ALTITUDE);
+  }
+  {
     io::WaveOffCommander w({});
     w.start({15.0, 4.0, 0.0}, 0);  // no GLOBAL_POSITION_INT yet: nowhere to reposition to
     const auto c = w.due(0);

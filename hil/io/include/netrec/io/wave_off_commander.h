@@ -16,7 +16,9 @@
 //      ArduPlane accepts it only in AUTO while flying a landing (trigger_land_abort).
 // Each step is sent at once and resent every retry_us (COMMAND_LONG with confirmation 1, 2, ...)
 // until a COMMAND_ACK for its command comes from the aircraft, at most `attempts` times.
-// MAV_RESULT_IN_PROGRESS stops the resending and waits for the final result.
+// MAV_RESULT_IN_PROGRESS stops the resending and waits for the final result, for at most
+// in_progress_timeout_us: a final ACK that never comes counts as unanswered (the reposition falls
+// back to the go-around), so a wave-off never hangs on an autopilot that went silent.
 #pragma once
 
 #include <cstdint>
@@ -49,6 +51,7 @@ class WaveOffCommander {
     int64_t retry_us = 100000;     // 0.1 s: a lost command costs one retry, not the wave-off
     int attempts = 10;             // per step: 1 s of retries, then the next step
     double ahead_m = 500.0;        // reposition target along the course (past the net)
+    int64_t in_progress_timeout_us = 1000000;  // after IN_PROGRESS: the final ACK's deadline
   };
   explicit WaveOffCommander(Options o) : opt_(o) {}
 
