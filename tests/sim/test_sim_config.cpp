@@ -56,6 +56,8 @@ hysteresis_loss = 0.4
 [wires.material]
 ea_n = 5000
 hysteresis_loss = 0.1
+loss_band_low_hz = 0.1
+loss_band_high_hz = 10000
 [aircraft]
 speed_mps = 14
 enabled = false
@@ -87,6 +89,8 @@ rate_hz = 25
   EXPECT_EQ(c.net.material.hysteresis_loss, 0.4);
   EXPECT_EQ(c.wires.material.hysteresis_loss, 0.1);
   EXPECT_EQ(c.wires.material.ea_n, 5000);
+  EXPECT_EQ(c.wires.material.loss_band_low_hz, 0.1);
+  EXPECT_EQ(c.wires.material.loss_band_high_hz, 10000);
   EXPECT_EQ(c.wires.stiffness_npm(), 5000);  // k = EA / L with L = 1 m
   EXPECT_FALSE(c.aircraft.enabled);
   ASSERT_EQ(c.hooks.points_body_m.size(), 2u);
@@ -130,6 +134,17 @@ TEST(SimConfig, RemovedSolverKeysPointToTheMaterial) {
   EXPECT_NE(error_of("[wires]\nstiffness_npm = 3000\n").find("wires.stiffness_npm: removed"), std::string::npos);
   EXPECT_NE(error_of("[net.material]\ntwine_ea = 5\n").find("net.material.twine_ea: unknown key"), std::string::npos);
   EXPECT_NE(error_of("[wires.material]\nea_n = 0\n").find("wires.material.ea_n: 0 out of range"), std::string::npos);
+}
+
+TEST(SimConfig, LossBandMustHoldTheLossFactor) {
+  // The material's Maxwell arms (one per decade of the band) must hold loss_factor over the band.
+  EXPECT_NE(error_of("[net.material]\nloss_band_low_hz = 20\n").find("net.material.loss_band_low_hz, loss_band_high_hz: the band must contain"),
+            std::string::npos);
+  EXPECT_NE(error_of("[wires.material]\nloss_band_low_hz = 0.001\nloss_band_high_hz = 1e5\n").find("wires.material.loss_band_low_hz, loss_band_high_hz: at most"),
+            std::string::npos);
+  EXPECT_NE(error_of("[net.material]\nloss_factor = 1.0\n").find("net.material.loss_factor: a loss factor of 1"), std::string::npos);
+  // A band of one frequency has one arm, g = 2 eta / (1 - eta): 0.8 holds (g = 8).
+  EXPECT_EQ(error_of("[net.material]\nloss_factor = 0.8\nloss_band_low_hz = 10\nloss_band_high_hz = 10\n"), "");
 }
 
 TEST(SimConfig, WrongTypesAndRanges) {

@@ -1,14 +1,19 @@
 // The validation ladder of the material net (docs/SIMULATOR.md, "Validation ladder"), each step
 // against a closed form: static hang (tension = weight), cord-mass spring (sqrt(k/m)), the hung
 // net + aircraft pendulum (compound pendulum period), refinement of the static shape, and the
-// paper's impact model (eq. 21-26) against hand-computed numbers.
+// paper's impact model (eq. 21-26) against hand-computed numbers, and the material's
+// viscoelastic loss (one element's loss factor vs frequency, a strip's loss at any resolution)
+// against the closed form of the generalized Maxwell element.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -57,6 +62,31 @@ double period_s(const std::vector<double>& s, double dt) {
     if (s[i - 1] - mean < 0 && s[i] - mean >= 0) up.push_back((i - 1 + (mean - s[i - 1]) / (s[i] - s[i - 1])) * dt);
   if (up.size() < 2) return 0.0;
   return (up.back() - up.front()) / static_cast<double>(up.size() - 1);
+}
+
+// The oscillating root s = -sigma + i omega_d of a mass m on a viscoelastic element of backbone k
+// and arms `arms`: m s^2 + k E(s) / k = 0 (Newton from the undamped i sqrt(k / m)).
+std::complex<double> oscillating_root(double m, double k, const MaxwellArms& arms) {
+  std::complex<double> s(0.0, std::sqrt(k / m));
+  for (int it = 0; it < 50; ++it) {
+    std::complex<double> f = m * s * s + k * relative_modulus(arms, s), df = 2.0 * m * s;
+    for (int i = 0; i < arms.count; ++i) {
+      const double tau = arms.relaxation_s[i];
+      df += k * arms.stiffness_ratio[i] * tau / ((1.0 + s * tau) * (1.0 + s * tau));
+    }
+    s -= f / df;
+  }
+  return s;
+}
+
+MaxwellArms twine_arms() {
+  const auto& m = SimConfig{}.net.material;
+  return maxwell_arms_for(m.loss_factor, m.loss_reference_hz, m.loss_band_low_hz, m.loss_band_high_hz);
+}
+
+MaxwellArms cord_arms() {
+  const auto& m = SimConfig{}.wires.material;
+  return maxwell_arms_for(m.loss_factor, m.loss_reference_hz, m.loss_band_low_hz, m.loss_band_high_hz);
 }
 
 }  // namespace
@@ -119,25 +149,31 @@ TEST(NetMaterial, StaticShapeConvergesUnderRefinement) {
   RecordProperty("sag_m", std::to_string(sag[0]) + " " + std::to_string(sag[1]) + " " + std::to_string(sag[2]));
 }
 
-TEST(NetMaterial, CordMassSpringFrequencyIsSqrtKOverM) {
-  // The aircraft's mass hanging on one cord of the default material: f = sqrt(k / m) / 2 pi.
+TEST(NetMaterial, CordMassSpringFrequencyIsTheViscoelasticRoot) {
+  // The aircraft's mass hanging on one cord of the default material. Its backbone k is the
+  // relaxed stiffness; at 26 Hz the Maxwell arms stiffen it (storage modulus E'(f) > k), so the
+  // closed form is the oscillating root of m s^2 + k E(s)/k = 0, f = Im(s) / 2 pi (above
+  // sqrt(k / m) / 2 pi).
   SimConfig cfg;
   const double m = cfg.aircraft.mass_kg, L = cfg.wires.length_m;
   const double k = cfg.wires.stiffness_npm();
-  const double c = k * retardation_s(cfg.wires.material.loss_factor, cfg.wires.material.loss_reference_hz);
+  const MaxwellArms arms = cord_arms();
   const double z_static = L + m * kG / k;
   MassSpringNet net({Vector3d(0, 0, z_static + 0.2 * m * kG / k)}, {m}, {});
-  net.add_cord(Cord{0, L, k, c});
+  net.add_cord(Cord{0, L, k, Knot{}, arms});
   std::vector<double> z;
   for (int s = 0; s < 400; ++s) {
     net.advance(kH, Vector3d(0, 0, kG));
     z.push_back(net.x()[0].z());
   }
-  const double f_expect = std::sqrt(k / m) / (2 * std::numbers::pi);
-  const double zeta = c / (2 * std::sqrt(k * m));
+  const std::complex<double> root = oscillating_root(m, k, arms);
+  const double f_expect = root.imag() / (2 * std::numbers::pi);
+  const double f_elastic = std::sqrt(k / m) / (2 * std::numbers::pi);
   const double f_sim = 1.0 / period_s(z, kH);
-  EXPECT_NEAR(f_sim, f_expect, 0.02 * f_expect) << "damping ratio " << zeta;
-  RecordProperty("cord_mass_frequency_hz", std::to_string(f_sim) + " vs " + std::to_string(f_expect));
+  EXPECT_NEAR(f_sim, f_expect, 0.02 * f_expect) << "sqrt(k/m) / 2 pi = " << f_elastic;
+  EXPECT_GT(f_expect, 1.02 * f_elastic);  // the stiffening is larger than the bound: the test can tell
+  RecordProperty("cord_mass_frequency_hz", std::to_string(f_sim) + " vs " + std::to_string(f_expect) + " (elastic " +
+                                               std::to_string(f_elastic) + ")");
 }
 
 TEST(NetMaterial, CordSnapLoadOfAFallingMass) {
@@ -152,7 +188,7 @@ TEST(NetMaterial, CordSnapLoadOfAFallingMass) {
     const double f_expect = m * kG + std::sqrt(m * kG * m * kG + k * m * v2);
     for (double step : {kH, 0.5 * kH}) {
       MassSpringNet net({Vector3d(0, 0, L - h_fall)}, {m}, {});
-      net.add_cord(Cord{0, L, k, 0.0});
+      net.add_cord(Cord{0, L, k});
       double peak = 0;
       for (int s = 0; s < static_cast<int>(1.0 / step); ++s) {
         net.advance(step, Vector3d(0, 0, kG));
@@ -167,9 +203,9 @@ TEST(NetMaterial, CordSnapLoadOfAFallingMass) {
 
 // One strip of twine, L long, as n_ties ties in a chain (the strip's own mass, 2 g, on the inner
 // nodes), fixed at one end, the aircraft's mass on the other. Each tie loads at EA / its length
-// times k_scale, with a dashpot of tau_s times that, and a knot from `hy` when given.
+// times k_scale, with the viscoelastic law `arms` and a knot from `hy` when given.
 constexpr double kStripEa = 4250.0, kStripL = 1.0, kStripMass = 3.0, kStripV0 = 2.0, kStripTwineKg = 0.002;
-MassSpringNet make_strip(int n_ties, double k_scale, double tau_s, const Hysteresis* hy) {
+MassSpringNet make_strip(int n_ties, double k_scale, const MaxwellArms& arms, const Hysteresis* hy) {
   std::vector<Vector3d> x;
   std::vector<double> m;
   std::vector<Tie> ties;
@@ -180,10 +216,10 @@ MassSpringNet make_strip(int n_ties, double k_scale, double tau_s, const Hystere
     m.push_back(i == 0 ? 0.0 : (i == n_ties ? kStripMass : kStripTwineKg / (n_ties - 1)));
     if (i == 0) continue;
     const double k_load = kStripEa / seg;
-    ties.push_back({static_cast<std::uint32_t>(i - 1), static_cast<std::uint32_t>(i), seg, k_load * k_scale, tau_s * k_load});
+    ties.push_back({static_cast<std::uint32_t>(i - 1), static_cast<std::uint32_t>(i), seg, k_load * k_scale});
     if (hy != nullptr) knots.push_back(knot_for(*hy, k_load));
   }
-  return MassSpringNet(x, m, ties, knots);
+  return MassSpringNet(x, m, ties, knots, arms);
 }
 
 // Pulls the strip's mass out at v0 with no gravity for one load-unload cycle (0.2 s).
@@ -203,7 +239,7 @@ std::array<double, 2> pull_cycle(MassSpringNet& net, double step_s) {
 // The strip with knot hysteresis of loss psi (and no dashpot).
 std::array<double, 2> hysteresis_cycle(double psi, int n_ties, double step_s) {
   const Hysteresis hy = hysteresis_for_loss(psi, SimConfig{}.net.material.reversal_stiffness_ratio);
-  MassSpringNet net = make_strip(n_ties, hy.backbone_scale, 0.0, &hy);
+  MassSpringNet net = make_strip(n_ties, hy.backbone_scale, MaxwellArms{}, &hy);
   return pull_cycle(net, step_s);
 }
 
@@ -256,7 +292,7 @@ TEST(NetMaterial, HysteresisOfCordsAndHooksToo) {
         h.knot = knot_for(hy, kK);
         net.add_hook(h);
       } else {
-        net.add_cord(Cord{0, kL, kK * hy.backbone_scale, 0.0, knot_for(hy, kK)});
+        net.add_cord(Cord{0, kL, kK * hy.backbone_scale, knot_for(hy, kK)});
       }
       net.set_velocity(Vector3d(kV0, 0, 0));
       double peak_n = 0;
@@ -272,25 +308,148 @@ TEST(NetMaterial, HysteresisOfCordsAndHooksToo) {
   }
 }
 
-// One cycle of the strip with Kelvin-Voigt damping only (c = tau k per tie): the fraction of the
-// kinetic energy lost.
-double kelvin_voigt_cycle_loss(int n_ties, double step_s, double tau_s) {
-  MassSpringNet net = make_strip(n_ties, 1.0, tau_s, nullptr);
+// One cycle of the strip with the viscoelastic loss only: the fraction of the kinetic energy lost.
+double viscoelastic_cycle_loss(int n_ties, double step_s, const MaxwellArms& arms) {
+  MassSpringNet net = make_strip(n_ties, 1.0, arms, nullptr);
   const double v1 = pull_cycle(net, step_s)[1];
   return 1.0 - v1 * v1 / (kStripV0 * kStripV0);
 }
 
-// KNOWN GAP (docs/SIMULATOR.md, "Known limits"), disabled until fixed: n Kelvin-Voigt ties of the
-// same tau in series are one Kelvin-Voigt element of that tau, so the strip must lose the same
-// fraction per cycle as one tie (~17 % here: damping ratio 0.030). The per-element implicit
-// dashpot (one Gauss-Seidel sweep) cannot carry a damping force through light interior nodes:
-// measured 16.9 % (1 tie), 7.5 % (2), 2.2 % (8), 0.56 % (32). The net's material damping thus
-// fades as the net is refined. Run with --gtest_also_run_disabled_tests.
-TEST(NetMaterial, DISABLED_KelvinVoigtLossIsTheSameAtAnyResolution) {
-  const SimConfig cfg;
-  const double tau = retardation_s(cfg.net.material.loss_factor, cfg.net.material.loss_reference_hz);
-  const double one = kelvin_voigt_cycle_loss(1, kH, tau);
-  for (int n : {2, 8, 32}) EXPECT_NEAR(kelvin_voigt_cycle_loss(n, kH, tau), one, 0.1 * one) << n << " ties";
+// The exact response of the mass m on one viscoelastic element (backbone k, arms) pulled out at
+// v0 from rest, arms relaxed: z = (x, v, q_1..q_N) with x' = v, v' = -(k / m)(x + sum q_i),
+// q_i' = g_i v - q_i / tau_i, so z(t) = V e^{Lambda t} V^-1 z0; the mass leaves where the tension
+// k (x + sum q_i) returns to zero (pull-only) and coasts. Returns the fraction of energy lost.
+double released_cycle_loss(double m, double k, const MaxwellArms& arms, double v0) {
+  const int n = 2 + arms.count;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  a(0, 1) = 1.0;
+  a(1, 0) = -k / m;
+  for (int i = 0; i < arms.count; ++i) {
+    a(1, 2 + i) = -k / m;
+    a(2 + i, 1) = arms.stiffness_ratio[i];
+    a(2 + i, 2 + i) = -1.0 / arms.relaxation_s[i];
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(a);
+  const Eigen::MatrixXcd vecs = es.eigenvectors();
+  const Eigen::VectorXcd lambda = es.eigenvalues();
+  Eigen::VectorXcd z0 = Eigen::VectorXcd::Zero(n);
+  z0[1] = v0;
+  const Eigen::VectorXcd c = vecs.partialPivLu().solve(z0);
+  auto state = [&](double t) -> Eigen::VectorXd {
+    const Eigen::VectorXcd modes = (lambda * t).array().exp().matrix().cwiseProduct(c);
+    return (vecs * modes).real();
+  };
+  auto tension = [&](double t) {
+    const Eigen::VectorXd z = state(t);
+    return z[0] + z.tail(arms.count).sum();
+  };
+  constexpr double kScan = 1e-4;
+  double lo = kScan;
+  while (tension(lo + kScan) > 0) lo += kScan;
+  double hi = lo + kScan;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (tension(mid) > 0 ? lo : hi) = mid;
+  }
+  const double v1 = state(lo)[1];
+  return 1.0 - v1 * v1 / (v0 * v0);
+}
+
+TEST(NetMaterial, ViscoelasticLossIsTheSameAtAnyResolution) {
+  // n equal viscoelastic ties in series are one element of the same law (the strain splits
+  // evenly; the interior nodes carry 2 g against 3 kg), so the strip loses the same fraction per
+  // cycle as one tie, and one tie loses what the exact solution of the mass on one generalized
+  // Maxwell element loses (released_cycle_loss). The Kelvin-Voigt dashpot, applied as an implicit
+  // impulse per tie, lost 16.9 / 7.5 / 2.2 / 0.56 % here (1 / 2 / 8 / 32 ties): it could not act
+  // through the light interior nodes.
+  const MaxwellArms arms = twine_arms();
+  const double closed = released_cycle_loss(kStripMass, kStripEa / kStripL, arms, kStripV0);
+  const double one = viscoelastic_cycle_loss(1, kH, arms);
+  EXPECT_NEAR(one, closed, 0.02 * closed);
+  std::string measured = std::to_string(one);
+  for (int n : {2, 8, 32}) {
+    const double loss = viscoelastic_cycle_loss(n, kH, arms);
+    EXPECT_NEAR(loss, one, 0.1 * one) << n << " ties";
+    measured += " " + std::to_string(loss);
+  }
+  const double fine_2khz = viscoelastic_cycle_loss(8, 0.5 * kH, arms);
+  EXPECT_NEAR(fine_2khz, one, 0.1 * one) << "8 ties, 2 kHz";
+  EXPECT_LT(viscoelastic_cycle_loss(8, kH, MaxwellArms{}), 1e-3);  // no arms: elastic
+  // The linear mode alone (no release) would lose 1 - exp(-2 pi sigma / omega_d): the pull-only
+  // release is part of the element, and the test can tell the two apart.
+  const std::complex<double> root = oscillating_root(kStripMass, kStripEa / kStripL, arms);
+  EXPECT_GT(1.0 - std::exp(-2.0 * std::numbers::pi * -root.real() / root.imag()), 1.1 * closed);
+  RecordProperty("viscoelastic_cycle_loss_1_2_8_32", measured + ", 8 ties 2 kHz " + std::to_string(fine_2khz) +
+                                                         " vs closed form " + std::to_string(closed));
+}
+
+// Drives one element (a cord, or a hook tie on one node) sinusoidally, e = e0 + A sin(omega t),
+// from its rigid end (the node is fixed) and returns its loss factor from the tension's first
+// harmonic: in phase E' k A, in quadrature E'' k A, eta = E'' / E'.
+double driven_loss_factor(bool hook, const MaxwellArms& arms, double f_hz) {
+  constexpr double kK = 4250.0, kL = 1.0, kAmp = 1e-3, kSamples = 400;
+  const double e0 = kAmp * (2.0 + arms.instantaneous_ratio()), w = 2 * std::numbers::pi * f_hz, step = 1.0 / (kSamples * f_hz);
+  MassSpringNet net({Vector3d::Zero()}, {0.0}, {});  // massless: fixed
+  if (hook) {
+    HookTie h;
+    h.node = {0, 0, 0};
+    h.weight = {1.0, 0.0, 0.0};
+    h.rest_m = kL;
+    h.k_npm = kK;
+    h.arms = arms;
+    net.add_hook(h);
+  } else {
+    net.add_cord(Cord{0, kL, kK, Knot{}, arms});
+  }
+  auto extension = [&](int i) { return e0 + kAmp * std::sin(w * i * step); };
+  // Ten times the slowest relaxation time to forget the start, then ten cycles.
+  const int warm = static_cast<int>(std::ceil(10.0 * arms.relaxation_s[0] * f_hz)) * static_cast<int>(kSamples);
+  const int cycles = 10 * static_cast<int>(kSamples);
+  double in_phase = 0, quadrature = 0;
+  for (int i = 0; i < warm + cycles; ++i) {
+    const double x0 = -(kL + extension(i)), x1 = -(kL + extension(i + 1));
+    Vector3d& p = hook ? net.hook(0).point_m : net.cord(0).point_m;
+    Vector3d& v = hook ? net.hook(0).point_mps : net.cord(0).point_mps;
+    p = Vector3d(x0, 0, 0);
+    v = Vector3d((x1 - x0) / step, 0, 0);
+    net.advance(step, Vector3d::Zero());  // one sub-step: the tension at the step's start
+    const double tension = hook ? net.hooks()[0].mean_tension_n : net.cords()[0].mean_tension_n;
+    if (i < warm) continue;
+    in_phase += tension * std::sin(w * i * step);
+    quadrature += tension * std::cos(w * i * step);
+  }
+  return quadrature / in_phase;
+}
+
+TEST(NetMaterial, ElementLossFactorFollowsTheGeneralizedMaxwellClosedForm) {
+  // The fit (net_material.h, maxwell_arms_for): one arm per decade of 1 Hz - 1 kHz, eta exactly
+  // the material's at 1, 10, 100, 1000 Hz and within -12 % / +4 % of it between; and one driven
+  // element (cord and hook tie, the explicit arms integrated exactly per sub-step) has the
+  // closed form's loss factor at every frequency of the band.
+  for (const auto& [arms, eta] : {std::pair{twine_arms(), SimConfig{}.net.material.loss_factor},
+                                  std::pair{cord_arms(), SimConfig{}.wires.material.loss_factor}}) {
+    ASSERT_EQ(arms.count, 4);
+    for (double f : {1.0, 10.0, 100.0, 1000.0}) EXPECT_NEAR(loss_factor_at(arms, f), eta, 1e-9 * eta) << f << " Hz";
+    for (double f = 1.0; f <= 1000.0; f *= std::pow(10.0, 0.05)) {
+      EXPECT_GT(loss_factor_at(arms, f), 0.88 * eta) << f << " Hz";
+      EXPECT_LT(loss_factor_at(arms, f), 1.04 * eta) << f << " Hz";
+    }
+    EXPECT_LT(loss_factor_at(arms, 1e5), 0.2 * eta);  // it does fall off outside the band
+  }
+  const MaxwellArms arms = twine_arms();
+  for (bool hook : {false, true}) {
+    for (double f : {1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0}) {
+      const double eta_sim = driven_loss_factor(hook, arms, f), eta_closed = loss_factor_at(arms, f);
+      EXPECT_NEAR(eta_sim, eta_closed, 0.01 * eta_closed) << (hook ? "hook" : "cord") << ", " << f << " Hz";
+      RecordProperty(std::string(hook ? "hook" : "cord") + "_loss_factor_" + std::to_string(f) + "hz",
+                     std::to_string(eta_sim) + " vs " + std::to_string(eta_closed));
+    }
+  }
+  // Bounds of the fit: no loss, no arms; too high a loss over the band, an error.
+  EXPECT_EQ(maxwell_arms_for(0.0, 10, 1, 1000).count, 0);
+  EXPECT_EQ(maxwell_arms_for(0.3, 10, 10, 10).count, 1);
+  EXPECT_THROW(maxwell_arms_for(1.0, 10, 1, 1000), std::invalid_argument);
+  EXPECT_THROW(maxwell_arms_for(0.1, 10, 20, 1000), std::invalid_argument);  // the band misses f_ref
 }
 
 TEST(NetMaterial, HungNetAndAircraftPendulumPeriod) {
@@ -301,7 +460,7 @@ TEST(NetMaterial, HungNetAndAircraftPendulumPeriod) {
   const std::size_t centre = static_cast<std::size_t>(cfg.net.nodes_across / 2 + (cfg.net.nodes_down / 2) * cfg.net.nodes_across);
   std::vector<double> mass = n.net.mass_kg();
   mass[centre] += cfg.aircraft.mass_kg;
-  MassSpringNet net(n.net.x(), mass, n.net.ties(), n.net.tie_knots());
+  MassSpringNet net(n.net.x(), mass, n.net.ties(), n.net.tie_knots(), n.net.tie_arms());
   for (const Cord& c : n.net.cords()) net.add_cord(c);
   for (int k = 0; k < 20000; ++k) {
     damp_all(net, 3.0);

@@ -67,13 +67,13 @@ void World::Impl::update_hooks() {
       tie.node = {f[0], f[1], f[2]};
       tie.weight = detail::closest_point_weights(p, cloth.x()[f[0]], cloth.x()[f[1]], cloth.x()[f[2]]);
       tie.rest_m = (cloth.hook_net_point(tie) - p).norm();
-      // The caught twine's material: the same loading stiffness, damping and hysteresis.
+      // The caught twine's material: the same loading stiffness, loss and hysteresis.
       const auto& mat = cfg.net.material;
       const double k_load = mat.twine_ea_n / mat.mesh_bar_m;
       const detail::Hysteresis hy = detail::hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio);
       tie.k_npm = k_load * hy.backbone_scale;
-      tie.c_nspm = k_load * detail::retardation_s(mat.loss_factor, mat.loss_reference_hz);
       tie.knot = detail::knot_for(hy, k_load);
+      tie.arms = cloth.tie_arms();  // the twine's viscoelastic law; its arms start relaxed
       tie.point_m = p;
       tie.point_mps = point_velocity(*aircraft, p);
       hk.engaged = true;

@@ -1,5 +1,8 @@
 #include "netrec/sim/net_material.h"
 
+#include <Eigen/Dense>
+
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -9,8 +12,48 @@ namespace netrec::sim::detail {
 
 using Eigen::Vector3d;
 
-double retardation_s(double loss_factor, double reference_hz) {
-  return loss_factor / (2.0 * std::numbers::pi * reference_hz);
+MaxwellArms maxwell_arms_for(double eta, double f_ref, double f_lo, double f_hi) {
+  MaxwellArms arms;
+  if (eta <= 0) return arms;
+  if (!(f_lo > 0 && f_lo <= f_ref && f_ref <= f_hi))
+    throw std::invalid_argument("the loss band [" + std::to_string(f_lo) + ", " + std::to_string(f_hi) +
+                                "] Hz must contain the reference frequency " + std::to_string(f_ref) + " Hz");
+  // Decades below and above f_ref inside the band (a hair of slack for band edges on the grid).
+  constexpr double kSlack = 1e-9;
+  const int below = static_cast<int>(std::floor(std::log10(f_ref / f_lo) + kSlack));
+  const int above = static_cast<int>(std::floor(std::log10(f_hi / f_ref) + kSlack));
+  const int n = below + above + 1;
+  if (n > MaxwellArms::kMaxArms)
+    throw std::invalid_argument("the loss band spans " + std::to_string(n) + " decades; at most " +
+                                std::to_string(MaxwellArms::kMaxArms) + " arms (one per decade)");
+  arms.count = n;
+  for (int i = 0; i < n; ++i) arms.relaxation_s[i] = 1.0 / (2.0 * std::numbers::pi * f_ref * std::pow(10.0, i - below));
+  // Collocation: eta(omega_j) = eta at each arm's own frequency omega_j = 1 / tau_j.
+  Eigen::MatrixXd a(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = arms.relaxation_s[i] / arms.relaxation_s[j];
+      a(j, i) = (x - eta * x * x) / (1.0 + x * x);
+    }
+  const Eigen::VectorXd g = a.fullPivLu().solve(Eigen::VectorXd::Constant(n, eta));
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(g[i]) || g[i] <= 0)
+      throw std::invalid_argument("a loss factor of " + std::to_string(eta) + " cannot be held by one Maxwell arm per decade over [" +
+                                  std::to_string(f_lo) + ", " + std::to_string(f_hi) + "] Hz (a lower loss or a narrower band can)");
+    arms.stiffness_ratio[i] = g[i];
+  }
+  return arms;
+}
+
+std::complex<double> relative_modulus(const MaxwellArms& arms, std::complex<double> s) {
+  std::complex<double> e = 1.0;
+  for (int i = 0; i < arms.count; ++i) e += arms.stiffness_ratio[i] * s * arms.relaxation_s[i] / (1.0 + s * arms.relaxation_s[i]);
+  return e;
+}
+
+double loss_factor_at(const MaxwellArms& arms, double f_hz) {
+  const std::complex<double> e = relative_modulus(arms, {0.0, 2.0 * std::numbers::pi * f_hz});
+  return e.imag() / e.real();
 }
 
 double hysteresis_cycle_loss(double zeta, double r) {
@@ -57,7 +100,7 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
   const auto& mat = nc.material;
   const int nx = nc.nodes_across, ny = nc.nodes_down;
   const double dx = nc.width_m / (nx - 1), dy = nc.height_m / (ny - 1);
-  const double tau = retardation_s(mat.loss_factor, mat.loss_reference_hz);
+  const MaxwellArms arms = maxwell_arms_for(mat.loss_factor, mat.loss_reference_hz, mat.loss_band_low_hz, mat.loss_band_high_hz);
   const Hysteresis hy = hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio);
   const Vector3d down(0, 0, nc.height_m);
   auto tributary = [](int i, int n, double d) { return (i == 0 || i == n - 1) ? 0.5 * d : d; };
@@ -73,12 +116,12 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
       m0[id(ix, iy)] = nc.areal_density_kgpm2 * tributary(ix, nx, dx) * tributary(iy, ny, dy);
       if (ix + 1 < nx) {
         const double k = mat.twine_ea_n * tributary(iy, ny, dy) / mat.mesh_bar_m / dx;
-        ties.push_back({id(ix, iy), id(ix + 1, iy), dx, k * hy.backbone_scale, k * tau});
+        ties.push_back({id(ix, iy), id(ix + 1, iy), dx, k * hy.backbone_scale});
         if (hy.friction_ratio > 0) knots.push_back(knot_for(hy, k));
       }
       if (iy + 1 < ny) {
         const double k = mat.twine_ea_n * tributary(ix, nx, dx) / mat.mesh_bar_m / dy;
-        ties.push_back({id(ix, iy), id(ix, iy + 1), dy, k * hy.backbone_scale, k * tau});
+        ties.push_back({id(ix, iy), id(ix, iy + 1), dy, k * hy.backbone_scale});
         if (hy.friction_ratio > 0) knots.push_back(knot_for(hy, k));
       }
     }
@@ -89,12 +132,13 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
   const auto& wc = cfg.wires;
   const double cord_mass = wc.material.linear_density_kgpm * wc.length_m;
   for (auto c : r.corner_node) m0[c] += cord_mass;
-  r.net = MassSpringNet(std::move(x0), std::move(m0), std::move(ties), std::move(knots));
+  r.net = MassSpringNet(std::move(x0), std::move(m0), std::move(ties), std::move(knots), arms);
   r.net.set_velocity(v0);
   const double kc = wc.stiffness_npm();
-  const double cc = kc * retardation_s(wc.material.loss_factor, wc.material.loss_reference_hz);
-  const Hysteresis hc = hysteresis_for_loss(wc.material.hysteresis_loss, wc.material.reversal_stiffness_ratio);
-  for (auto c : r.corner_node) r.net.add_cord(Cord{c, wc.length_m, kc * hc.backbone_scale, cc, knot_for(hc, kc)});
+  const auto& cm = wc.material;
+  const MaxwellArms cord_arms = maxwell_arms_for(cm.loss_factor, cm.loss_reference_hz, cm.loss_band_low_hz, cm.loss_band_high_hz);
+  const Hysteresis hc = hysteresis_for_loss(cm.hysteresis_loss, cm.reversal_stiffness_ratio);
+  for (auto c : r.corner_node) r.net.add_cord(Cord{c, wc.length_m, kc * hc.backbone_scale, knot_for(hc, kc), cord_arms});
   return r;
 }
 

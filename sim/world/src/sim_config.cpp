@@ -2,8 +2,11 @@
 #include "netrec/sim/sim_config.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "netrec/config/toml_reader.h"
+#include "netrec/sim/net_material.h"
 
 namespace netrec::sim {
 namespace {
@@ -62,6 +65,8 @@ void read_net_material(TableReader r, NetMaterialConfig& c) {
   r.number("twine_ea_n", c.twine_ea_n, 1.0, 1e8);
   r.number("loss_factor", c.loss_factor, 0.0, 2.0);
   r.number("loss_reference_hz", c.loss_reference_hz, 0.01, 1e4);
+  r.number("loss_band_low_hz", c.loss_band_low_hz, 0.001, 1e5);
+  r.number("loss_band_high_hz", c.loss_band_high_hz, 0.001, 1e5);
   r.number("hysteresis_loss", c.hysteresis_loss, 0.0, 0.6);
   r.number("reversal_stiffness_ratio", c.reversal_stiffness_ratio, 2.5, 20.0);  // 2.5: any loss up to 0.6 is possible
   r.finish();
@@ -72,6 +77,8 @@ void read_cord_material(TableReader r, CordMaterialConfig& c) {
   r.number("linear_density_kgpm", c.linear_density_kgpm, 0.0, 10.0);
   r.number("loss_factor", c.loss_factor, 0.0, 2.0);
   r.number("loss_reference_hz", c.loss_reference_hz, 0.01, 1e4);
+  r.number("loss_band_low_hz", c.loss_band_low_hz, 0.001, 1e5);
+  r.number("loss_band_high_hz", c.loss_band_high_hz, 0.001, 1e5);
   r.number("hysteresis_loss", c.hysteresis_loss, 0.0, 0.6);
   r.number("reversal_stiffness_ratio", c.reversal_stiffness_ratio, 2.5, 20.0);  // 2.5: any loss up to 0.6 is possible
   r.finish();
@@ -247,10 +254,34 @@ SimConfig parse_sim_config(const toml::table& root) {
   return c;
 }
 
+namespace {
+
+// The material's loss band and whether its Maxwell arms can hold the loss factor over it.
+template <class Material>
+void validate_loss(const Material& m, const std::string& block) {
+  auto req = [](bool ok, const std::string& msg) {
+    if (!ok) throw ConfigError(msg);
+  };
+  req(m.loss_band_low_hz <= m.loss_reference_hz && m.loss_reference_hz <= m.loss_band_high_hz,
+      block + ".loss_band_low_hz, loss_band_high_hz: the band must contain loss_reference_hz");
+  req(std::log10(m.loss_band_high_hz / m.loss_band_low_hz) < detail::MaxwellArms::kMaxArms,
+      block + ".loss_band_low_hz, loss_band_high_hz: at most " + std::to_string(detail::MaxwellArms::kMaxArms) +
+          " decades (one Maxwell arm each)");
+  try {
+    (void)detail::maxwell_arms_for(m.loss_factor, m.loss_reference_hz, m.loss_band_low_hz, m.loss_band_high_hz);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(block + ".loss_factor: " + e.what());
+  }
+}
+
+}  // namespace
+
 void validate_sim_config(const SimConfig& c) {
   auto req = [](bool ok, const std::string& msg) {
     if (!ok) throw ConfigError(msg);
   };
+  validate_loss(c.net.material, "net.material");
+  validate_loss(c.wires.material, "wires.material");
   req(std::isfinite(c.world.physics_rate_hz) && c.world.physics_rate_hz >= 100 && c.world.physics_rate_hz <= 20000,
       "world.physics_rate_hz: must be in [100, 20000]");
   req(c.multirotor.mass_kg > 0, "multirotor.mass_kg: must be > 0");

@@ -1,18 +1,20 @@
 // The net as a lumped mass–spring system whose stiffness comes from the material (docs/SIMULATOR.md,
-// "Net"): nodes carry the twine's mass by tributary area, ties are pull-only Kelvin–Voigt strips
-// of twine (k = EA_strip / L_tie, c = tau k), cords are ties from a node to a moving rigid point,
-// and hooks are ties from a moving rigid point to the point of a net triangle they caught.
+// "Net"): nodes carry the twine's mass by tributary area, ties are pull-only viscoelastic strips
+// of twine (backbone k = EA_strip / L_tie plus the material's Maxwell arms), cords are ties from a
+// node to a moving rigid point, and hooks are ties from a moving rigid point to the point of a net
+// triangle they caught.
 //
-// Integration, per physics step h, in n sub-steps of h / n:
-//   - elastic forces of the ties and cords explicitly (symplectic Euler), n from the stability
-//     bound of their stiffness and the node masses (omega_max h_sub <= 1, half the symplectic
-//     limit), so the step never decides the stiffness;
-//   - Kelvin–Voigt damping of every taut tie and cord implicitly per element (one Gauss–Seidel
-//     sweep; exact for one element, unconditionally stable, and it tends to the explicit dashpot
-//     as h_sub -> 0), so a lossy material needs no extra sub-steps;
+// Integration, per physics step h, in n sub-steps of h / n, all forces explicit (symplectic Euler):
+//   - the elastic backbone of every taut tie, cord and hook;
+//   - the material's loss as a generalized Maxwell (Prony) element in each (MaxwellArms below):
+//     arm forces are internal states, integrated exactly over the sub-step for a constant strain
+//     rate, so the loss is the element's own and does not pass through the node masses (the
+//     Kelvin–Voigt dashpot applied as an implicit impulse per element faded with refinement);
 //   - the rate-independent loss of knotted twine (knot and fibre friction) as a slider in each
-//     element (Knot below): an explicit force with a state, whose tangent stiffness is bounded
-//     and counted in the stability bound.
+//     element (Knot below).
+// n comes from the stability bound of the elements' instantaneous stiffness (backbone + arms +
+// a sticking knot) and the node masses (omega_max h_sub <= 1, half the symplectic limit), so the
+// step never decides the stiffness.
 // Rigid ends (multirotor attachment points, hooks on the aircraft) move on the straight line given by
 // their position and velocity at the start of the step; the forces the net puts on them are
 // returned as step means, for the rigid-body step that follows (same step, no lag).
@@ -43,15 +45,49 @@ struct Knot {
   double tangent_k_npm() const { return friction_ratio > 0 ? slip_k_npm : 0.0; }
 };
 
+// The viscoelasticity of a material as a Prony series (generalized Maxwell model): arms in
+// parallel with the element's elastic backbone k, arm i a spring g_i k in series with a dashpot of
+// relaxation time tau_i. Given per unit backbone stiffness, so one law serves every element of a
+// material. k is the relaxed (quasi-static, secant) stiffness; the element stiffens with frequency
+// to k (1 + sum g_i) (net_material.h, relative_modulus). count = 0: purely elastic.
+struct MaxwellArms {
+  static constexpr int kMaxArms = 8;
+  int count = 0;
+  std::array<double, kMaxArms> stiffness_ratio{};  // g_i = k_i / k
+  std::array<double, kMaxArms> relaxation_s{};     // tau_i
+  double instantaneous_ratio() const;              // 1 + sum g_i: the stiffness of a sudden stretch / k
+};
+
+// A law over one sub-step h: for a constant strain rate de / h the arm force q_i (per unit k, m)
+// goes exactly to q_i e^{-h/tau_i} + g_i tau_i (1 - e^{-h/tau_i}) de / h.
+struct ArmStep {
+  ArmStep() = default;
+  ArmStep(const MaxwellArms& law, double h_sub_s);
+  int count = 0;
+  std::array<double, MaxwellArms::kMaxArms> decay{};  // e^{-h/tau_i}
+  std::array<double, MaxwellArms::kMaxArms> gain{};   // g_i tau_i (1 - e^{-h/tau_i}) / h, <= g_i
+};
+
+// An element's arm forces (per unit k, so in metres of backbone extension) and the extension
+// they were last moved to. The arms follow the twine's own extension max(e, 0): a slack element
+// sits at its rest length and its arms relax toward zero; they start relaxed at the element's
+// first extension (an element held there long before the run).
+struct ArmState {
+  std::array<double, MaxwellArms::kMaxArms> force_m{};
+  double extension_m = 0.0;
+  bool started = false;
+  // Moves the arms to extension e_m over one sub-step; returns the sum of the arm forces per unit k.
+  double advance(const ArmStep& s, double e_m);
+};
+
 // A pull-only viscoelastic element between two nodes, while L > L0:
-// T = k (L - L0) + c dL/dt + the knot friction.
-// (The ties' knots are held beside them, MassSpringNet::tie_knots, so a net without hysteresis
-// keeps its compact ties.)
+// T = max(0, k (L - L0) + k sum q_i + the knot friction) (a twine cannot push).
+// (The ties' knots and arm states are held beside them, MassSpringNet::tie_knots / tie_arms, so
+// a net without hysteresis or loss keeps its compact ties.)
 struct Tie {
   std::uint32_t a = 0, b = 0;
   double rest_m = 0.0;
   double k_npm = 0.0;
-  double c_nspm = 0.0;
 };
 
 // A pull-only cord from a node to a rigid point moving at constant velocity during the step.
@@ -59,8 +95,9 @@ struct Cord {
   std::uint32_t node = 0;
   double rest_m = 0.0;
   double k_npm = 0.0;
-  double c_nspm = 0.0;
   Knot knot{};
+  MaxwellArms arms{};
+  ArmState arm_state{};
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();      // at the start of the step
   Eigen::Vector3d point_mps = Eigen::Vector3d::Zero();    // its velocity during the step
   // Outputs of the last advance(): mean force on the rigid point (toward the node), mean tension.
@@ -76,8 +113,9 @@ struct HookTie {
   std::array<double, 3> weight{};
   double rest_m = 0.0;
   double k_npm = 0.0;
-  double c_nspm = 0.0;
   Knot knot{};
+  MaxwellArms arms{};
+  ArmState arm_state{};
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d point_mps = Eigen::Vector3d::Zero();
   bool active = true;
@@ -88,19 +126,22 @@ struct HookTie {
 class MassSpringNet {
  public:
   MassSpringNet() = default;
-  // tie_knots: empty (no knot friction) or one per tie.
+  // tie_knots: empty (no knot friction) or one per tie; tie_arms: the twine's viscoelastic law,
+  // shared by every tie (each tie keeps its own arm state).
   MassSpringNet(std::vector<Eigen::Vector3d> x_m, std::vector<double> mass_kg, std::vector<Tie> ties,
-                std::vector<Knot> tie_knots = {});
+                std::vector<Knot> tie_knots = {}, const MaxwellArms& tie_arms = {});
 
   void add_cord(const Cord& c) {
     cords_.push_back(c);
     omega_cache_ = -1.0;
+    arm_step_h_s_ = -1.0;
   }
   Cord& cord(std::size_t i) { return cords_[i]; }  // to move its rigid end each step
   const std::vector<Cord>& cords() const { return cords_; }
   std::size_t add_hook(const HookTie& h) {
     hooks_.push_back(h);
     omega_cache_ = -1.0;
+    arm_step_h_s_ = -1.0;
     return hooks_.size() - 1;
   }
   HookTie& hook(std::size_t i) { return hooks_[i]; }  // to move its rigid end each step
@@ -120,7 +161,8 @@ class MassSpringNet {
   void advance(double h_s, const Eigen::Vector3d& gravity_mps2);
   // Sub-steps per step of h_s from the stability bound (recomputed when hooks change).
   int substeps_for(double h_s) const;
-  // Bound on the highest natural frequency of the free nodes' elastic ties (rad/s, Gershgorin).
+  // Bound on the highest natural frequency of the free nodes' elements at their instantaneous
+  // stiffness (rad/s, Gershgorin).
   double omega_max_radps() const;
 
   void set_velocity(const Eigen::Vector3d& v_mps) { v_.assign(v_.size(), v_mps); }
@@ -135,17 +177,23 @@ class MassSpringNet {
   const std::vector<double>& mass_kg() const { return m_; }
   const std::vector<Tie>& ties() const { return ties_; }
   const std::vector<Knot>& tie_knots() const { return tie_knots_; }
+  const MaxwellArms& tie_arms() const { return tie_arms_; }
 
  private:
-  void elastic_forces(double t_in_step_s, double weight);  // also advances the knots' state
-  void damp_ties(double h_sub);
-  void damp_cords(double h_sub, double t_in_step_s, double weight);
-  void damp_hooks(double h_sub, double t_in_step_s, double weight);
+  // The elements' forces at the current positions (also advances the knots' and arms' state).
+  void element_forces(double t_in_step_s, double weight);
+  void tie_forces();
+  void prepare_arm_steps(double h_sub_s);
 
   std::vector<Eigen::Vector3d> x_, v_, f_, f_ext_;
   std::vector<double> m_, w_;                  // mass and inverse mass
   std::vector<Tie> ties_;
   std::vector<Knot> tie_knots_;                // empty or one per tie
+  MaxwellArms tie_arms_;
+  std::vector<ArmState> tie_arm_states_;       // empty (no arms) or one per tie
+  ArmStep tie_step_;                           // the laws at the sub-step prepared last
+  std::vector<ArmStep> cord_steps_, hook_steps_;
+  double arm_step_h_s_ = -1.0;
   std::vector<Cord> cords_;
   std::vector<HookTie> hooks_;
   mutable double omega_cache_ = -1.0;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <complex>
 #include <cstdint>
 
 #include "netrec/sim/mass_spring_net.h"
@@ -12,8 +13,20 @@
 
 namespace netrec::sim::detail {
 
-// Kelvin–Voigt retardation time of a material with loss factor eta at f_ref (eta = omega tau).
-double retardation_s(double loss_factor, double reference_hz);
+// The material's loss as a Prony series (mass_spring_net.h, MaxwellArms): one arm per decade,
+// at f_j = reference_hz x 10^j for every such f_j in [band_low_hz, band_high_hz] (tau_j = 1 / (2 pi
+// f_j)), with the stiffness ratios g_i that make the loss factor exactly loss_factor at every f_j
+// (a linear system: sum_i g_i (L_ij - eta S_ij) = eta, L_ij = x / (1 + x^2), S_ij = x^2 / (1 + x^2),
+// x = 2 pi f_j tau_i). Between the f_j it stays within about -11 % / +3 % of it (eta = 0.1; see
+// docs/SIMULATOR.md), and falls off outside the band. loss_factor 0: no arms. Throws
+// std::invalid_argument when the band holds more than MaxwellArms::kMaxArms arms, does not
+// contain reference_hz, or the loss is too high to be held by positive arms over it.
+MaxwellArms maxwell_arms_for(double loss_factor, double reference_hz, double band_low_hz, double band_high_hz);
+// The closed form of the generalized Maxwell element: its stiffness over the backbone's in the
+// Laplace domain, E(s) / k = 1 + sum_i g_i s tau_i / (1 + s tau_i) (s = i omega: the complex modulus).
+std::complex<double> relative_modulus(const MaxwellArms& arms, std::complex<double> s);
+// Its loss factor at f_hz: Im / Re of relative_modulus(i 2 pi f).
+double loss_factor_at(const MaxwellArms& arms, double f_hz);
 
 // The knot friction (mass_spring_net.h, Knot) of a material that loses the fraction psi of the
 // work of a load-unload cycle (0 -> e -> 0: the loop's area over the work put in) and whose

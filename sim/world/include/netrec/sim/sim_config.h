@@ -67,7 +67,9 @@ struct NetMaterialConfig {
   double mesh_bar_m = 0.12;                   // paper §VI: "mask size of 12 cm"
   double twine_ea_n = 4250.0;                 // axial stiffness E*A of one twine (PE, see docs)
   double loss_factor = 0.1;                   // material loss factor eta of the twine (PE)
-  double loss_reference_hz = 10.0;            // Kelvin–Voigt: tau = eta / (2 pi f_ref)
+  double loss_reference_hz = 10.0;            // eta holds exactly here and one decade apart ...
+  double loss_band_low_hz = 1.0;              // ... over this band (one Maxwell arm per decade,
+  double loss_band_high_hz = 1000.0;          // net_material.h maxwell_arms_for)
   // Rate-independent loss of knotted twine (knot and fibre friction): the fraction of the work
   // of a load-unload cycle that is not returned (net_material.h, hysteresis_for_loss). Off by
   // default: no cyclic test of the paper's net is at hand (docs/SIMULATOR.md).
@@ -81,7 +83,9 @@ struct CordMaterialConfig {
   double ea_n = 80000.0;                      // E*A of the cord (2 mm braided HMPE, see docs)
   double linear_density_kgpm = 0.0025;        // cord mass per metre (reported, see docs)
   double loss_factor = 0.05;                  // material loss factor of the cord (HMPE)
-  double loss_reference_hz = 10.0;            // Kelvin–Voigt reference frequency
+  double loss_reference_hz = 10.0;            // as the net's
+  double loss_band_low_hz = 1.0;
+  double loss_band_high_hz = 1000.0;
   double hysteresis_loss = 0.0;               // as the net's (HMPE braid; see docs)
   double reversal_stiffness_ratio = 3.0;
 };
