@@ -33,7 +33,7 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
 void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
   EXPECT_NEAR(b.net_impulse_ns, a.net_impulse_ns, 0.05 * a.net_impulse_ns) << what << " impulse";
   // NOT YET MET (docs/SIMULATOR.md, "Convergence"): the peak tension, raw and filtered, differs
-  // by 7 % (1 -> 2 kHz) to 3x (11x7 -> 21x13) between these runs: it is the second snap after the
+  // by 3-17 % (1 -> 2 kHz) to 2x (11x7 -> 21x13) between these runs (generalized Maxwell net, (d)): it is the second snap after the
   // pitched-up aircraft climbs on its own post-stall lift with the net slack and falls, whose
   // height depends on the resolved slack and the order of events. Not the net's energy return:
   // the knot hysteresis (net.material.hysteresis_loss = 0.5) leaves it as scattered. Recorded,
