@@ -133,6 +133,29 @@ void MavlinkSetpointSink::on_tick(int64_t t_us, const control::ControllerOutputs
   }
 }
 
+std::vector<mavlink_command_long_t> message_interval_requests(const MavlinkConfig& cfg) {
+  const uint32_t pos_msg = cfg.position == "global" ? MAVLINK_MSG_ID_GLOBAL_POSITION_INT : MAVLINK_MSG_ID_LOCAL_POSITION_NED;
+  auto request = [](uint8_t sys, uint32_t msgid, double hz) {
+    mavlink_command_long_t c{};
+    c.target_system = sys;
+    c.target_component = kAutopilotCompid;
+    c.command = MAV_CMD_SET_MESSAGE_INTERVAL;
+    c.param1 = static_cast<float>(msgid);
+    c.param2 = static_cast<float>(1e6 / hz);
+    return c;
+  };
+  std::vector<mavlink_command_long_t> out;
+  for (const uint8_t sys : cfg.sysid) {
+    out.push_back(request(sys, MAVLINK_MSG_ID_ATTITUDE_QUATERNION, cfg.telemetry_rate_hz));
+    out.push_back(request(sys, pos_msg, cfg.telemetry_rate_hz));
+    out.push_back(request(sys, MAVLINK_MSG_ID_GPS_RAW_INT, cfg.gps_rate_hz));
+  }
+  // The aircraft's geodetic position for the wave-off's reposition target (wave_off_commander.h).
+  if (pos_msg != MAVLINK_MSG_ID_GLOBAL_POSITION_INT)
+    out.push_back(request(cfg.sysid[0], MAVLINK_MSG_ID_GLOBAL_POSITION_INT, cfg.gps_rate_hz));
+  return out;
+}
+
 void MavlinkSetpointSink::service(int64_t now_unix_us) {
   send_commands(now_unix_us);  // retries between ticks
   if (now_unix_us >= next_heartbeat_us_) {
@@ -146,21 +169,7 @@ void MavlinkSetpointSink::service(int64_t now_unix_us) {
   }
   if (now_unix_us >= next_interval_us_) {
     bool all_sent = true;
-    const uint32_t pos_msg = cfg_.position == "global" ? MAVLINK_MSG_ID_GLOBAL_POSITION_INT : MAVLINK_MSG_ID_LOCAL_POSITION_NED;
-    const std::array<std::pair<uint32_t, double>, 3> wanted = {
-        {{MAVLINK_MSG_ID_ATTITUDE_QUATERNION, cfg_.telemetry_rate_hz}, {pos_msg, cfg_.telemetry_rate_hz},
-         {MAVLINK_MSG_ID_GPS_RAW_INT, cfg_.gps_rate_hz}}};
-    for (const uint8_t sys : cfg_.sysid) {
-      for (const auto& [msgid, hz] : wanted) {
-        mavlink_command_long_t c{};
-        c.target_system = sys;
-        c.target_component = kAutopilotCompid;
-        c.command = MAV_CMD_SET_MESSAGE_INTERVAL;
-        c.param1 = static_cast<float>(msgid);
-        c.param2 = static_cast<float>(1e6 / hz);
-        all_sent = link_->send(c, now_unix_us) && all_sent;
-      }
-    }
+    for (const auto& c : message_interval_requests(cfg_)) all_sent = link_->send(c, now_unix_us) && all_sent;
     // A listening link has nobody to send to until the vehicles are heard: retry soon.
     next_interval_us_ = now_unix_us + (all_sent ? kIntervalRequestPeriodUs : kIntervalRetryUs);
   }

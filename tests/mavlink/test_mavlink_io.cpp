@@ -153,6 +153,32 @@ TEST(MavlinkSink, PositionTargetCarriesVelocityAndAccelerationFeedForward) {
   EXPECT_EQ(io::make_setpoint(cfg, ctl, 1, 10000000, sp, own).position.type_mask, io::kTypeMaskPositionHold);
 }
 
+TEST(MavlinkSink, RequestsTheAircraftsGlobalPositionForTheWaveOff) {
+  // Local positions for the controller; the aircraft's GLOBAL_POSITION_INT besides, at the GNSS
+  // rate, because the wave-off's reposition target is placed from it.
+  io::MavlinkConfig cfg;
+  cfg.gps_rate_hz = 5.0;
+  auto reqs = io::message_interval_requests(cfg);
+  ASSERT_EQ(reqs.size(), 10u);
+  int global_to_fw = 0, local = 0;
+  for (const auto& r : reqs) {
+    EXPECT_EQ(r.command, MAV_CMD_SET_MESSAGE_INTERVAL);
+    EXPECT_EQ(r.target_component, MAV_COMP_ID_AUTOPILOT1);
+    if (static_cast<uint32_t>(r.param1) == MAVLINK_MSG_ID_LOCAL_POSITION_NED) ++local;
+    if (static_cast<uint32_t>(r.param1) == MAVLINK_MSG_ID_GLOBAL_POSITION_INT) {
+      EXPECT_EQ(r.target_system, cfg.sysid[0]);
+      EXPECT_FLOAT_EQ(r.param2, 200000.0f);  // 5 Hz, in microseconds
+      ++global_to_fw;
+    }
+  }
+  EXPECT_EQ(local, 3);
+  EXPECT_EQ(global_to_fw, 1);
+  // Global positions already: no extra request.
+  cfg.position = "global";
+  reqs = io::message_interval_requests(cfg);
+  EXPECT_EQ(reqs.size(), 9u);
+}
+
 TEST(MavlinkSink, AttitudeTargetPointsThrustAlongTheForce) {
   io::MavlinkConfig cfg;
   cfg.setpoint = "attitude";

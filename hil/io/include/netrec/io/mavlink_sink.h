@@ -23,7 +23,9 @@
 // service(): HEARTBEAT (MAV_TYPE_ONBOARD_CONTROLLER) at 1 Hz and, every 5 s (0.2 s until a peer is
 // known), SET_MESSAGE_INTERVAL
 // (MAV_CMD 511) for ATTITUDE_QUATERNION, LOCAL_POSITION_NED / GLOBAL_POSITION_INT at
-// telemetry_rate_hz and GPS_RAW_INT at gps_rate_hz to each vehicle.
+// telemetry_rate_hz and GPS_RAW_INT at gps_rate_hz to each vehicle, and GLOBAL_POSITION_INT at
+// gps_rate_hz from the aircraft also when position = "local" (the wave-off's reposition target is
+// placed from it; without it the wave-off can only fall back to DO_GO_AROUND).
 // The aircraft's wave-off: once the controller's outputs carry aircraft_command.wave_off, the
 // WaveOffCommander's commands (wave_off_commander.h: DO_REPOSITION into GUIDED ahead on the
 // course at the climb altitude, then GUIDED_CHANGE_ALTITUDE at the climb rate; DO_GO_AROUND when
@@ -36,6 +38,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "netrec/control/recovery_controller.h"
 #include "netrec/io/mavlink_config.h"
@@ -60,6 +63,9 @@ struct SetpointMessages {
 SetpointMessages make_setpoint(const MavlinkConfig& cfg, const control::ControllerConfig& ctl, int multirotor_index,
                                int64_t t_us, const control::Setpoint& sp, const control::VehicleInput& own,
                                std::optional<double> yaw_rad = std::nullopt);
+
+// The SET_MESSAGE_INTERVAL requests service() sends (pure; exposed for tests).
+std::vector<mavlink_command_long_t> message_interval_requests(const MavlinkConfig& cfg);
 
 class MavlinkSetpointSink {
  public:
