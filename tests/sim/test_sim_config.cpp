@@ -147,6 +147,17 @@ TEST(SimConfig, LossBandMustHoldTheLossFactor) {
   EXPECT_EQ(error_of("[net.material]\nloss_factor = 0.8\nloss_band_low_hz = 10\nloss_band_high_hz = 10\n"), "");
 }
 
+TEST(SimConfig, HysteresisLossMustBeReachableByTheReversalStiffness) {
+  // The knot slider loses at most 1 - 1/r per cycle: 0.6 needs r > 2.5. Each key is in range on
+  // its own; together they are refused by the config reader, naming both keys and the block.
+  EXPECT_NE(error_of("[net.material]\nhysteresis_loss = 0.6\nreversal_stiffness_ratio = 2.5\n")
+                .find("net.material.hysteresis_loss, reversal_stiffness_ratio: hysteresis loss 0.6"),
+            std::string::npos);
+  EXPECT_NE(error_of("[wires.material]\nhysteresis_loss = 0.6\nreversal_stiffness_ratio = 2.5\n").find("wires.material.hysteresis_loss"),
+            std::string::npos);
+  EXPECT_EQ(error_of("[net.material]\nhysteresis_loss = 0.5\nreversal_stiffness_ratio = 2.5\n"), "");
+}
+
 TEST(SimConfig, WrongTypesAndRanges) {
   EXPECT_NE(error_of("[net]\nnodes_across = \"many\"\n").find("net.nodes_across: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("[net]\nnodes_across = 2\n").find("net.nodes_across: 2 out of range"), std::string::npos);

@@ -272,6 +272,13 @@ void validate_loss(const Material& m, const std::string& block) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(block + ".loss_factor: " + e.what());
   }
+  // The knot slider can lose at most 1 - 1/r of a cycle (net_material.h, hysteresis_for_loss):
+  // said here, naming the keys, instead of failing later when the World is built.
+  try {
+    (void)detail::hysteresis_for_loss(m.hysteresis_loss, m.reversal_stiffness_ratio);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(block + ".hysteresis_loss, reversal_stiffness_ratio: " + e.what());
+  }
 }
 
 }  // namespace
