@@ -2,7 +2,10 @@
 // paper's catch flown by the test fixture (catch_fixture.h) at the default net and rate, at a net
 // twice as fine, and at twice the rate. The impulse on the net agrees within 5 %; the steady
 // vertical tension per wire is within 3 % of 1/2 (m_net + m_f) g + the cord's weight once the
-// swing has settled (run until it does). The peak tension is recorded but does not converge yet.
+// swing has settled (run until it does); the arrest's peak (the first snap) agrees within 5 %
+// between 1 and 2 kHz on the 21x13 net, the coarsest on which it is well posed (Convergence (e)).
+// The whole run's peak is recorded, not asserted: it is chaotic (a 1 nm offset of the approach
+// moves it by up to 18 %), so no resolution or step makes one run agree with another.
 // Generous bounds by design: the figures are in docs/PERFORMANCE.md (netrec-sim-bench --convergence).
 #include <gtest/gtest.h>
 
@@ -22,25 +25,35 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
   cfg.net.nodes_down = ny;
   cfg.world.physics_rate_hz = rate_hz;
   const test::CatchMetrics m = test::fly_metered_catch(cfg, 1);
-  std::printf("%dx%d @ %.0f Hz, hysteresis %.2f: peak %.2f / %.2f N raw, %.2f / %.2f N filtered, impulse %.3f N s (model %.3f, dt %.3f s), "
-              "steady %.3f / %.3f N, settled %d at %.1f s\n",
+  std::printf("%dx%d @ %.0f Hz, hysteresis %.2f: peak %.2f / %.2f N raw, %.2f / %.2f N filtered, arrest %.2f / %.2f N raw, "
+              "%.2f / %.2f N filtered, impulse %.3f N s (model %.3f, dt %.3f s), steady %.3f / %.3f N, settled %d at %.1f s\n",
               nx, ny, rate_hz, hysteresis_loss, m.peak_tension_n[0], m.peak_tension_n[1], m.peak_tension_filtered_n[0],
-              m.peak_tension_filtered_n[1], m.net_impulse_ns, m.model_impulse_ns, m.impact_dt_s, m.steady_vertical_n[0],
-              m.steady_vertical_n[1], m.settled ? 1 : 0, m.settled_t_s);
+              m.peak_tension_filtered_n[1], m.arrest_peak_tension_n[0], m.arrest_peak_tension_n[1],
+              m.arrest_peak_tension_filtered_n[0], m.arrest_peak_tension_filtered_n[1], m.net_impulse_ns, m.model_impulse_ns,
+              m.impact_dt_s, m.steady_vertical_n[0], m.steady_vertical_n[1], m.settled ? 1 : 0, m.settled_t_s);
   return m;
 }
 
 void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
   EXPECT_NEAR(b.net_impulse_ns, a.net_impulse_ns, 0.05 * a.net_impulse_ns) << what << " impulse";
-  // NOT YET MET (docs/SIMULATOR.md, "Convergence"): the peak tension, raw and filtered, differs
-  // by 3-17 % (1 -> 2 kHz) to 2x (11x7 -> 21x13) between these runs (generalized Maxwell net, (d)): it is the second snap after the
-  // pitched-up aircraft climbs on its own post-stall lift with the net slack and falls, whose
-  // height depends on the resolved slack and the order of events. Not the net's energy return:
-  // the knot hysteresis (net.material.hysteresis_loss = 0.5) leaves it as scattered. Recorded,
-  // not asserted, until it converges.
+  // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e)): the whole run's peak. After the arrest
+  // the aircraft kites in the slack net on its own lift and falls into it; that sequence turns a
+  // 1 nm change of the approach into tens of newtons, so two runs of one resolution and step do
+  // not agree to 5 % either. Recorded.
   for (int i = 0; i < 2; ++i)
     testing::Test::RecordProperty(std::string(what) + " peak ratio wire " + std::to_string(i),
                    std::to_string(b.peak_tension_filtered_n[i] / a.peak_tension_filtered_n[i]));
+}
+
+void expect_same_arrest(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_GT(a.arrest_peak_tension_n[i], 0.0) << what;
+    EXPECT_NEAR(b.arrest_peak_tension_n[i], a.arrest_peak_tension_n[i], 0.05 * a.arrest_peak_tension_n[i])
+        << what << ": arrest peak, raw, wire " << i;
+    EXPECT_NEAR(b.arrest_peak_tension_filtered_n[i], a.arrest_peak_tension_filtered_n[i],
+                0.05 * a.arrest_peak_tension_filtered_n[i])
+        << what << ": arrest peak, filtered, wire " << i;
+  }
 }
 
 }  // namespace
@@ -60,6 +73,19 @@ TEST(SimConvergence, PaperCatchConvergesInNetResolutionAndStep) {
   }
   expect_close(base, fine, "twice as fine a net");
   expect_close(base, fast, "2 kHz");
+}
+
+TEST(SimConvergence, ArrestPeakConvergesInTheStepFrom21x13) {
+  // The first snap, from the first hook to the aircraft's first rest relative to the formation
+  // (catch_metrics.h). On 21x13 it is well posed (+-2 % over 1 nm - 1 mm offsets of the approach)
+  // and the step does not move it: 1 vs 2 kHz within 5 %, raw and after the load cell's filter.
+  // (At 11x7 it is neither: Convergence (e).)
+  const test::CatchMetrics slow = fly(21, 13, 1000.0);
+  const test::CatchMetrics fast = fly(21, 13, 2000.0);
+  ASSERT_TRUE(slow.caught && fast.caught);
+  EXPECT_GT(slow.arrest_end_s, 0.2);  // the arrest ended (the aircraft came to rest) well after the hook
+  expect_same_arrest(slow, fast, "21x13, 1 vs 2 kHz");
+  expect_close(slow, fast, "21x13, 2 kHz");
 }
 
 TEST(SimConvergence, PaperCatchWithKnotHysteresisStaysSound) {
