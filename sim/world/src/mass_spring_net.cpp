@@ -13,7 +13,20 @@ MassSpringNet::MassSpringNet(std::vector<Vector3d> x_m, std::vector<double> mass
     : x_(std::move(x_m)), m_(std::move(mass_kg)), ties_(std::move(ties)), tie_knots_(std::move(tie_knots)), tie_arms_(tie_arms) {
   if (!tie_knots_.empty() && tie_knots_.size() != ties_.size()) throw std::invalid_argument("one knot per tie, or none");
   if (tie_arms_.count < 0 || tie_arms_.count > MaxwellArms::kMaxArms) throw std::invalid_argument("Maxwell arm count out of range");
-  if (tie_arms_.count > 0) tie_arm_states_.assign(ties_.size(), ArmState{});
+  const std::size_t nt = ties_.size();
+  if (tie_arms_.count > 0) {
+    tie_arm_force_m_.assign(static_cast<std::size_t>(tie_arms_.count) * nt, 0.0);
+    tie_arm_ext_m_.assign(nt, 0.0);
+  }
+  for (auto* a : {&tie_len2_m2_, &tie_len_m_, &tie_e_m_, &tie_q_m_, &tie_s_npm_}) a->assign(nt, 0.0);
+  tie_d_m_.assign(nt, Vector3d::Zero());
+  tie_pulls_.assign(nt, 0);
+  tie_rest_m_.resize(nt);
+  tie_k_npm_.resize(nt);
+  for (std::size_t i = 0; i < nt; ++i) {
+    tie_rest_m_[i] = ties_[i].rest_m;
+    tie_k_npm_[i] = ties_[i].k_npm;
+  }
   const std::size_t n = x_.size();
   v_.assign(n, Vector3d::Zero());
   f_.assign(n, Vector3d::Zero());
@@ -124,21 +137,87 @@ void MassSpringNet::prepare_arm_steps(double hs) {
   arm_step_h_s_ = hs;
 }
 
-void MassSpringNet::tie_forces() {
-  const bool knots = !tie_knots_.empty(), arms = !tie_arm_states_.empty();
+double MassSpringNet::advance_tie_arms(std::size_t i, double e) {
+  // ArmState::advance, term for term (the same bits).
+  const std::size_t nt = ties_.size();
+  const double de = e - tie_arm_ext_m_[i];
+  tie_arm_ext_m_[i] = e;
+  double sum = 0.0;
+  for (int a = 0; a < tie_step_.count; ++a) {
+    double& q = tie_arm_force_m_[static_cast<std::size_t>(a) * nt + i];
+    q = tie_step_.decay[static_cast<std::size_t>(a)] * q + tie_step_.gain[static_cast<std::size_t>(a)] * de;
+    sum += q;
+  }
+  return sum;
+}
+
+void MassSpringNet::tie_forces_with_knots() {
+  // The knots' state machine is per tie and branchy: one scalar pass (hysteresis is off by default).
+  const bool arms = !tie_arm_ext_m_.empty();
   for (std::size_t i = 0; i < ties_.size(); ++i) {
     const Tie& t = ties_[i];
     const Vector3d d = x_[t.b] - x_[t.a];
-    const double len2 = d.squaredNorm();
-    if (!knots && !arms && len2 <= t.rest_m * t.rest_m) continue;  // slack twine without state carries nothing
-    const double len = std::sqrt(len2), e = len - t.rest_m;
-    const double f_knot = knots ? tie_knots_[i].force_n(t.k_npm, e) : 0.0;
-    const double q = arms ? tie_arm_states_[i].advance(tie_step_, std::max(e, 0.0)) : 0.0;
+    const double len = std::sqrt(d.squaredNorm()), e = len - t.rest_m;
+    const double f_knot = tie_knots_[i].force_n(t.k_npm, e);
+    if (arms && !tie_arms_started_) tie_arm_ext_m_[i] = std::max(e, 0.0);
+    const double q = arms ? advance_tie_arms(i, std::max(e, 0.0)) : 0.0;
     if (e <= 0) continue;
     const double tension = std::max(0.0, t.k_npm * (e + q) + f_knot);
     const Vector3d fu = (tension / len) * d;
     f_[t.a] += fu;
     f_[t.b] -= fu;
+  }
+  tie_arms_started_ = true;
+}
+
+void MassSpringNet::tie_forces() {
+  if (!tie_knots_.empty()) return tie_forces_with_knots();
+  // Passes over all ties, each but the first and last over contiguous arrays (packed SIMD through
+  // Eigen; sqrt and division are correctly rounded either way, so the bits are those of one scalar
+  // loop doing the same operations per tie): gather, length and extension, arms, tension, scatter.
+  using Eigen::ArrayXd;
+  using Map = Eigen::Map<ArrayXd>;
+  const auto nt = static_cast<Eigen::Index>(ties_.size());
+  for (std::size_t i = 0; i < ties_.size(); ++i) {
+    tie_d_m_[i] = x_[ties_[i].b] - x_[ties_[i].a];
+    tie_len2_m2_[i] = tie_d_m_[i].squaredNorm();
+  }
+  Map len2(tie_len2_m2_.data(), nt), len(tie_len_m_.data(), nt), e(tie_e_m_.data(), nt), q(tie_q_m_.data(), nt);
+  len = len2.sqrt();
+  e = len - Map(tie_rest_m_.data(), nt);
+  const bool arms = !tie_arm_ext_m_.empty();
+  Map s(tie_s_npm_.data(), nt);
+  if (arms) {
+    // The arms follow max(e, 0) (into len2's storage, done with); de goes into s's until the
+    // tension replaces it.
+    Map ep(tie_len2_m2_.data(), nt), ext(tie_arm_ext_m_.data(), nt);
+    for (Eigen::Index i = 0; i < nt; ++i) ep[i] = std::max(e[i], 0.0);
+    if (!tie_arms_started_) ext = ep;
+    tie_arms_started_ = true;
+    s = ep - ext;
+    ext = ep;
+    q.setZero();
+    for (int a = 0; a < tie_step_.count; ++a) {
+      Map f(tie_arm_force_m_.data() + static_cast<Eigen::Index>(a) * nt, nt);
+      f = tie_step_.decay[static_cast<std::size_t>(a)] * f + tie_step_.gain[static_cast<std::size_t>(a)] * s;
+      q += f;
+    }
+    // T = max(0, k (e + q) + 0) as the scalar loop had it (its knot term, 0 here); per metre of d.
+    s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * (e + q) + 0.0).max(0.0) / len, 0.0);
+    for (std::size_t i = 0; i < ties_.size(); ++i) tie_pulls_[i] = tie_e_m_[i] > 0;
+  } else {
+    for (std::size_t i = 0; i < ties_.size(); ++i) {
+      // A slack elastic tie carries nothing (the old early-out on len2 <= rest^2, kept exact).
+      const double rest = tie_rest_m_[i];
+      tie_pulls_[i] = tie_e_m_[i] > 0 && tie_d_m_[i].squaredNorm() > rest * rest;
+      tie_s_npm_[i] = tie_pulls_[i] ? std::max(0.0, tie_k_npm_[i] * tie_e_m_[i] + 0.0) / tie_len_m_[i] : 0.0;
+    }
+  }
+  for (std::size_t i = 0; i < ties_.size(); ++i) {
+    if (!tie_pulls_[i]) continue;
+    const Vector3d fu = tie_s_npm_[i] * tie_d_m_[i];
+    f_[ties_[i].a] += fu;
+    f_[ties_[i].b] -= fu;
   }
 }
 

@@ -183,6 +183,9 @@ class MassSpringNet {
   // The elements' forces at the current positions (also advances the knots' and arms' state).
   void element_forces(double t_in_step_s, double weight);
   void tie_forces();
+  void tie_forces_with_knots();
+  // Moves tie i's arms to extension e_m (ArmState::advance on the structure of arrays below).
+  double advance_tie_arms(std::size_t i, double e_m);
   void prepare_arm_steps(double h_sub_s);
 
   std::vector<Eigen::Vector3d> x_, v_, f_, f_ext_;
@@ -190,7 +193,17 @@ class MassSpringNet {
   std::vector<Tie> ties_;
   std::vector<Knot> tie_knots_;                // empty or one per tie
   MaxwellArms tie_arms_;
-  std::vector<ArmState> tie_arm_states_;       // empty (no arms) or one per tie
+  // The ties' arm states as structure of arrays, so that tie_forces() runs each pass over all ties
+  // in packed SIMD (80 % of a fine net's time is there): arm a of tie i at [a * ties + i], the
+  // extension each tie's arms last moved to, and whether they have started (all ties start at
+  // the first tie_forces(): each call moves every tie's arms).
+  std::vector<double> tie_arm_force_m_, tie_arm_ext_m_;
+  bool tie_arms_started_ = false;
+  // tie_forces()' per-tie scratch: the vector a -> b, its squared length and length, the extension,
+  // the arm sum, the tension per metre of the vector, and whether the tie pulls.
+  std::vector<Eigen::Vector3d> tie_d_m_;
+  std::vector<double> tie_len2_m2_, tie_len_m_, tie_rest_m_, tie_k_npm_, tie_e_m_, tie_q_m_, tie_s_npm_;
+  std::vector<unsigned char> tie_pulls_;
   ArmStep tie_step_;                           // the laws at the sub-step prepared last
   std::vector<ArmStep> cord_steps_, hook_steps_;
   double arm_step_h_s_ = -1.0;
