@@ -1,6 +1,7 @@
 #include "netrec/lcmlog/lcm_log_writer.h"
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
@@ -41,8 +42,7 @@ int64_t LcmLogWriter::append(const std::string& channel, std::span<const uint8_t
   if (channel.empty() || channel.size() > kMaxChannelBytes) {
     throw std::runtime_error(path_ + ": invalid channel name '" + channel + "'");
   }
-  std::vector<uint8_t> rec;
-  rec.reserve(kHeaderBytes + channel.size() + data.size());
+  std::vector<uint8_t>& rec = pending_;  // its capacity is kept: no allocation per event
   put32(rec, kSyncWord);
   put64(rec, next_event_);
   put64(rec, timestamp_us);
@@ -50,23 +50,31 @@ int64_t LcmLogWriter::append(const std::string& channel, std::span<const uint8_t
   put32(rec, static_cast<uint32_t>(data.size()));
   rec.insert(rec.end(), channel.begin(), channel.end());
   rec.insert(rec.end(), data.begin(), data.end());
-  size_t done = 0;
-  while (done < rec.size()) {
-    const ssize_t n = ::write(fd_, rec.data() + done, rec.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(path_ + ": write failed at event " + std::to_string(next_event_) +
-                               ": " + std::strerror(errno));
-    }
-    done += static_cast<size_t>(n);
-  }
+  if (!policy_.group_commit) commit();
   ++since_sync_;
   if (policy_.fsync_every_events > 0 && since_sync_ >= policy_.fsync_every_events) sync();
   return next_event_++;
 }
 
+void LcmLogWriter::commit() {
+  size_t done = 0;
+  while (done < pending_.size()) {
+    const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
+      throw std::runtime_error(path_ + ": write failed (events up to " + std::to_string(next_event_) +
+                               "): " + std::strerror(err));
+    }
+    done += static_cast<size_t>(n);
+  }
+  pending_.clear();
+}
+
 void LcmLogWriter::sync() {
   if (fd_ < 0 || since_sync_ == 0) return;
+  commit();
   if (::fdatasync(fd_) != 0) {
     throw std::runtime_error(path_ + ": fdatasync failed: " + std::strerror(errno));
   }

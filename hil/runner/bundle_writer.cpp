@@ -85,12 +85,12 @@ struct BundleWriter::Impl {
       x.id = k;
       x.role = k == 0 ? "fw" : (k == 1 ? "mr1" : "mr2");
       fs::create_directories(dir / x.role);
-      x.gnss_file = std::make_unique<AppendFile>((dir / x.role / ("gnss" + gnss_ext)).string());
+      x.gnss_file = std::make_unique<AppendFile>((dir / x.role / ("gnss" + gnss_ext)).string(), /*group_commit=*/true);
       if (k == 0) continue;
       x.autopilot = {-boot(rng), sign() * drift(rng)};  // TimeUS = 0 at boot, boot_s before the run
       x.logger = {sign() * off(rng), sign() * drift(rng)};
-      x.df_file = std::make_unique<AppendFile>((dir / x.role / "00000001.BIN").string());
-      x.can_file = std::make_unique<AppendFile>((dir / x.role / "candump.log").string());
+      x.df_file = std::make_unique<AppendFile>((dir / x.role / "00000001.BIN").string(), /*group_commit=*/true);
+      x.can_file = std::make_unique<AppendFile>((dir / x.role / "candump.log").string(), /*group_commit=*/true);
       x.df.write_header(time_us(x, 0.0));
       x.df.write("MSG", {static_cast<double>(time_us(x, 0.0)), std::string("ArduCopter V4.3.7 (netrec-hil simulated)")});
       x.df.write("MSG", {static_cast<double>(time_us(x, 0.0)), std::string("Frame: OCTA/X")});
@@ -253,6 +253,12 @@ struct BundleWriter::Impl {
     x.can_file->write(out.data(), out.size());
   }
 
+  void commit() {
+    for (auto& x : v)
+      for (auto* f : {x.gnss_file.get(), x.df_file.get(), x.can_file.get()})
+        if (f) f->commit();
+  }
+
   nlohmann::json close() {
     for (auto& x : v) {
       if (x.gnss_file) x.gnss_file->close();
@@ -315,6 +321,7 @@ BundleWriter::BundleWriter(const Scenario& sc, const std::string& run_dir, uint6
 BundleWriter::~BundleWriter() = default;
 void BundleWriter::observe(const sim::SensorBatch& b, const sim::Truth& t) { impl_->observe(b, t); }
 void BundleWriter::can_line(const std::string& line) { impl_->can_line(line); }
+void BundleWriter::commit() { impl_->commit(); }
 nlohmann::json BundleWriter::close() { return impl_->close(); }
 
 }  // namespace netrec::runner

@@ -39,14 +39,17 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   const auto wall0 = Clock::now();
   double t_physics = 0, t_sensors = 0, t_controller = 0, t_render = 0, t_io = 0;
 
-  OutputFiles files(opt.out_dir, sc.hil.gnss_format);
+  // Group commit: a controller tick's records reach the kernel together at the tick's end (one
+  // write(2) per file and tick instead of one per record, lcm_log_writer.h); a killed lockstep run
+  // keeps every tick before the one it was simulating, which the same seed reproduces.
+  OutputFiles files(opt.out_dir, sc.hil.gnss_format, "can0", /*group_commit=*/true);
   {
     std::ofstream f(fs::path(opt.out_dir) / "scenario.toml");
     f << "# Effective scenario of this run (" << sc.path << " + overrides), for netrec-replay.\n" << sc.run_toml;
     if (!f) throw std::runtime_error(opt.out_dir + "/scenario.toml: cannot write");
   }
   lcmlog::InprocBus bus;
-  lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string());
+  lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string(), {.group_commit = true});
   lcmlog::Recorder recorder(bus, log_writer);
   // Fault: message loss on the controller's input channels, before anyone (recorder included)
   // sees them, so the log holds exactly what the controller received.
@@ -164,6 +167,11 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
     t_controller += since(c0);
     c0 = Clock::now();
     bus.dispatch(0);  // setpoints -> world, outputs -> recorder
+    log_writer.commit();  // the tick's records are acknowledged here
+    files.commit();
+#ifdef NETREC_HAVE_BUNDLE_WRITER
+    if (bundle) bundle->commit();
+#endif
     t_io += since(c0);
 
     scorer.observe_truth(truth);

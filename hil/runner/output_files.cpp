@@ -1,6 +1,7 @@
 #include "netrec/runner/output_files.h"
 
 #include <cerrno>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -14,7 +15,7 @@ namespace {
 const char* kVehicleFile[3] = {"gnss_fw", "gnss_mr1", "gnss_mr2"};
 }
 
-AppendFile::AppendFile(const std::string& path) : path_(path) {
+AppendFile::AppendFile(const std::string& path, bool group_commit) : path_(path), group_commit_(group_commit) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
 }
@@ -23,20 +24,29 @@ AppendFile::~AppendFile() { close(); }
 
 void AppendFile::write(const void* data, size_t n) {
   const auto* p = static_cast<const uint8_t*>(data);
+  pending_.insert(pending_.end(), p, p + n);
+  bytes_ += n;
+  if (!group_commit_) commit();
+}
+
+void AppendFile::commit() {
   size_t done = 0;
-  while (done < n) {
-    const ssize_t r = ::write(fd_, p + done, n - done);
+  while (done < pending_.size()) {
+    const ssize_t r = ::write(fd_, pending_.data() + done, pending_.size() - done);
     if (r < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+      const int err = errno;
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
+      throw std::runtime_error(path_ + ": write failed: " + std::strerror(err));
     }
     done += static_cast<size_t>(r);
   }
-  bytes_ += n;
+  pending_.clear();
 }
 
 void AppendFile::close() {
   if (fd_ >= 0) {
+    commit();
     ::fdatasync(fd_);
     ::close(fd_);
     fd_ = -1;
@@ -50,12 +60,19 @@ std::string candump_line(int64_t t_us, const std::string& iface, const std::stri
   return std::string(head) + iface + " " + frame + "\n";
 }
 
-OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface)
+OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface,
+                         bool group_commit)
     : dir_(dir), iface_(can_iface), gnss_ext_(gnss_format == "rtklib" ? ".pos" : ".ubx"),
-      can_((std::filesystem::path(dir) / "can.log").string()) {
+      can_((std::filesystem::path(dir) / "can.log").string(), group_commit) {
   for (int v = 0; v < 3; ++v) {
-    gnss_[static_cast<size_t>(v)] = std::make_unique<AppendFile>((std::filesystem::path(dir) / (std::string(kVehicleFile[v]) + gnss_ext_)).string());
+    gnss_[static_cast<size_t>(v)] =
+        std::make_unique<AppendFile>((std::filesystem::path(dir) / (std::string(kVehicleFile[v]) + gnss_ext_)).string(), group_commit);
   }
+}
+
+void OutputFiles::commit() {
+  can_.commit();
+  for (auto& g : gnss_) g->commit();
 }
 
 void OutputFiles::can_line(const std::string& line) {

@@ -211,6 +211,52 @@ TEST(LcmLog, AcknowledgedEventsSurviveSigkill) {
   EXPECT_FALSE(f.stats.truncated);
 }
 
+// Group commit (lockstep runs): events are acknowledged when commit() returns, not before. A
+// child commits "ticks" of 7 events and reports each commit; SIGKILLed after the 10th with a
+// half tick queued, the file holds exactly the 70 committed events, whole, and nothing queued.
+TEST(LcmLog, GroupCommitAcknowledgesAtCommitAndSurvivesSigkill) {
+  const auto p = temp_path("group.lcmlog");
+  int pipefd[2];
+  ASSERT_EQ(::pipe(pipefd), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::close(pipefd[0]);
+    LcmLogWriter w(p.string(), {.group_commit = true});
+    int64_t t = 0;
+    for (int tick = 0; tick < 10; ++tick) {
+      for (int i = 0; i < 7; ++i) w.append("CH", payload(i), t++);
+      if (tick == 0 && fs::file_size(p) != 0) ::_exit(4);  // queued, not written
+      w.commit();
+      const char ack = 'c';
+      if (::write(pipefd[1], &ack, 1) != 1) ::_exit(3);
+    }
+    for (int i = 0; i < 3; ++i) w.append("CH", payload(i), t++);  // queued, never committed
+    const char done = 'q';
+    if (::write(pipefd[1], &done, 1) != 1) ::_exit(3);
+    ::pause();
+    ::_exit(0);
+  }
+  ::close(pipefd[1]);
+  int commits = 0;
+  char c = 0;
+  while (::read(pipefd[0], &c, 1) == 1 && c == 'c') ++commits;
+  ::kill(child, SIGKILL);
+  int st = 0;
+  ::waitpid(child, &st, 0);
+  ::close(pipefd[0]);
+  ASSERT_TRUE(WIFSIGNALED(st)) << "child exited with " << WEXITSTATUS(st) << " (4: the queue was written early)";
+  EXPECT_EQ(commits, 10);
+  EXPECT_EQ(c, 'q');
+  const auto f = read_lcm_log(p.string());
+  ASSERT_EQ(f.events.size(), 70u);
+  EXPECT_FALSE(f.stats.truncated);
+  for (std::size_t i = 0; i < f.events.size(); ++i) {
+    EXPECT_EQ(f.events[i].event_number, static_cast<int64_t>(i));
+    EXPECT_EQ(f.events[i].timestamp_us, static_cast<int64_t>(i));
+  }
+}
+
 TEST(LcmLog, ErrorsNameTheFile) {
   try {
     read_lcm_log("/nonexistent/x.lcmlog");

@@ -3,7 +3,8 @@
 // Event timestamps: the message's t_us as the bus reports it — the sample time on an InprocBus
 // (so lockstep logs are byte-reproducible) and the receive wall time on an LcmBus (as
 // lcm-logger does). Durability is the writer's (see lcm_log_writer.h): every event the
-// recorder has handed to the writer is in the kernel when on_message() returns.
+// recorder has handed to the writer is in the kernel when on_message() returns, or, with a
+// group-commit writer (lockstep runs), when the writer's commit() returns.
 #pragma once
 
 #include <map>

@@ -45,6 +45,8 @@ class BundleWriter {
   void observe(const sim::SensorBatch& batch, const sim::Truth& truth);
   // One CAN frame as the run's candump line (sim time).
   void can_line(const std::string& line);
+  // Writes the records queued since the last commit (group commit, as the run's own files).
+  void commit();
   // Writes bundle.toml; returns {"dir", "manifest", "clocks": {...}} for summary.json.
   nlohmann::json close();
 

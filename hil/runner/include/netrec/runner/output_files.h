@@ -1,8 +1,9 @@
 // The raw files of a run directory besides the LCM log: can.log (candump -l format, every CAN
 // frame), gnss_<vehicle>.ubx|.pos (receiver bytes per vehicle), summary.json.
 // Every write goes to the kernel at once (write(2) per record), so a killed run keeps all
-// records written before the kill; summary.json is written to a temporary file and renamed, so
-// readers never see half a summary.
+// records written before the kill — or, with group commit (lockstep runs, as the LCM log:
+// lcm_log_writer.h), every record of the ticks committed before it; summary.json is written to a
+// temporary file and renamed, so readers never see half a summary.
 #pragma once
 
 #include <array>
@@ -16,11 +17,13 @@ namespace netrec::runner {
 
 class AppendFile {
  public:
-  explicit AppendFile(const std::string& path);  // creates/truncates; throws naming the path
+  // Creates/truncates; throws naming the path. group_commit: write() queues, commit() writes.
+  explicit AppendFile(const std::string& path, bool group_commit = false);
   ~AppendFile();
   AppendFile(const AppendFile&) = delete;
   AppendFile& operator=(const AppendFile&) = delete;
   void write(const void* data, size_t n);
+  void commit();  // the queued records in one write(2); close() commits first
   void close();
   uint64_t bytes() const { return bytes_; }
   const std::string& path() const { return path_; }
@@ -29,15 +32,20 @@ class AppendFile {
   std::string path_;
   int fd_ = -1;
   uint64_t bytes_ = 0;
+  bool group_commit_ = false;
+  std::vector<uint8_t> pending_;
 };
 
 class OutputFiles {
  public:
   // gnss_format "ubx" -> .ubx files, "rtklib" -> .pos files.
-  OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface = "can0");
+  // group_commit: records are written at commit() (every file, one write(2) each).
+  OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface = "can0",
+              bool group_commit = false);
   // One whole candump -l line (with its newline).
   void can_line(const std::string& line);
   void gnss_bytes(int vehicle, const std::vector<uint8_t>& bytes);
+  void commit();
   void close();
   // {"lcm_log":..., "candump":..., "gnss": {"fw":..., "mr1":..., "mr2":...}} relative paths.
   nlohmann::json manifest() const;
