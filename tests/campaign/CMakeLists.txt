@@ -9,6 +9,8 @@ add_dependencies(test_campaign_cli netrec-campaign netrec_lcmtypes_gen)
 # resume, history (fake runner; PyYAML reads the YAML).
 netrec_add_gtest(NAME test_campaign_shards SOURCES test_campaign_shards.cpp LIBS nlohmann_json::nlohmann_json LABELS integration TIMEOUT 600)
 add_dependencies(test_campaign_shards netrec-campaign)
+# scripts/peak-distribution against numpy.percentile on a synthetic campaign folder.
+netrec_add_gtest(NAME test_peak_distribution SOURCES test_peak_distribution.cpp LIBS nlohmann_json::nlohmann_json LABELS integration)
 
 # The real thing: smoke campaign through the HIL engineer's netrec-hil (a whole catch per scenario).
 if(TARGET netrec-hil)
