@@ -87,8 +87,18 @@ TEST_F(PeakDistribution, QuantilesMatchNumpyAndOnlyCaughtRunsCount) {
     EXPECT_GE(ci[1].get<double>(), f["median_n"].get<double>());
   }
   const auto& fine = j["families"][1];
-  EXPECT_NEAR(fine["median_ratio_to_reference"].get<double>(),
-              numpy_percentile(counted_["fine"], 50) / numpy_percentile(counted_["coarse"], 50), 1e-12);
+  const double ratio = fine["median_ratio_to_reference"].get<double>();
+  EXPECT_NEAR(ratio, numpy_percentile(counted_["fine"], 50) / numpy_percentile(counted_["coarse"], 50), 1e-12);
+  // The ratio's interval comes from independent resamples of the two families: it contains the
+  // ratio and is at least as wide as the reference median's own relative interval (pairing the
+  // families' sorted resamples instead gives a far narrower, wrong one).
+  const auto rci = fine["median_ratio_ci95"];
+  EXPECT_LT(rci[0].get<double>(), ratio);
+  EXPECT_GT(rci[1].get<double>(), ratio);
+  const auto& coarse = j["families"][0];
+  const double ref_rel_width = (coarse["median_ci95_n"][1].get<double>() - coarse["median_ci95_n"][0].get<double>()) / coarse["median_n"].get<double>();
+  EXPECT_GT(rci[1].get<double>() - rci[0].get<double>(), ref_rel_width);
+  EXPECT_EQ(fine["runs"].get<int>(), 30);  // the miss is not counted
   EXPECT_GT(fs::file_size(dir_ / "ecdf.png"), 1000u);
 }
 
