@@ -191,7 +191,7 @@ void MassSpringNet::tie_forces() {
     // The arms follow max(e, 0) (into len2's storage, done with); de goes into s's until the
     // tension replaces it.
     Map ep(tie_len2_m2_.data(), nt), ext(tie_arm_ext_m_.data(), nt);
-    for (Eigen::Index i = 0; i < nt; ++i) ep[i] = std::max(e[i], 0.0);
+    ep = e.max(0.0);  // as std::max(e, 0.0): e = len - rest is never -0 (x - x is +0) nor NaN
     if (!tie_arms_started_) ext = ep;
     tie_arms_started_ = true;
     s = ep - ext;
@@ -204,7 +204,13 @@ void MassSpringNet::tie_forces() {
     }
     // T = max(0, k (e + q) + 0) as the scalar loop had it (its knot term, 0 here); per metre of d.
     s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * (e + q) + 0.0).max(0.0) / len, 0.0);
-    for (std::size_t i = 0; i < ties_.size(); ++i) tie_pulls_[i] = tie_e_m_[i] > 0;
+    for (std::size_t i = 0; i < ties_.size(); ++i) {
+      if (tie_e_m_[i] <= 0) continue;  // slack: no force (the scalar loop's early-out)
+      const Vector3d fu = tie_s_npm_[i] * tie_d_m_[i];
+      f_[ties_[i].a] += fu;
+      f_[ties_[i].b] -= fu;
+    }
+    return;
   } else {
     for (std::size_t i = 0; i < ties_.size(); ++i) {
       // A slack elastic tie carries nothing (the old early-out on len2 <= rest^2, kept exact).
