@@ -16,7 +16,8 @@ std::optional<double> num(const nlohmann::json& j, const char* key) {
   return v;
 }
 
-// peak_tension_n may be a number, an array per wire, or an object per wire.
+// peak_tension_n (and arrest_peak_tension_n) may be a number, an array per wire, or an object per
+// wire.
 std::optional<double> max_of(const nlohmann::json& j, const char* key) {
   auto it = j.find(key);
   if (it == j.end()) return std::nullopt;
@@ -48,6 +49,7 @@ RunMetrics extract_metrics(const nlohmann::json& s) {
   m.net_speed_at_impact_mps = num(s, "net_speed_at_impact_mps");
   m.miss_distance_m = num(s, "miss_distance_m");
   m.peak_tension_n = max_of(s, "peak_tension_n");
+  m.arrest_peak_tension_n = max_of(s, "arrest_peak_tension_n");
   m.min_vehicle_separation_m = num(s, "min_vehicle_separation_m");
   m.sim_time_s = num(s, "sim_time_s");
   m.wall_time_s = num(s, "wall_time_s");

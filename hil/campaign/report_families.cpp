@@ -13,7 +13,17 @@ using html::fixed;
 
 namespace {
 
-constexpr const char* kAggregated[] = {"impact_relative_speed_mps", "peak_tension_n", "miss_distance_m"};
+struct Aggregated {
+  const char* key;      // in results.json metrics
+  const char* heading;  // column heading (HTML)
+  int precision;
+};
+// The arrest's peak beside the whole run's: the first is well posed, the second can be a later,
+// chaotic snap (docs/SIMULATOR.md "Convergence" (e)); runs without the metric are left out.
+constexpr Aggregated kAggregated[] = {{"impact_relative_speed_mps", "impact rel. speed m/s", 2},
+                                      {"peak_tension_n", "peak tension N", 1},
+                                      {"arrest_peak_tension_n", "arrest peak tension N", 1},
+                                      {"miss_distance_m", "miss m", 2}};
 
 struct FamilyAgg {
   int runs = 0, pass = 0, fail = 0, error = 0;
@@ -42,16 +52,18 @@ void section_families(std::ostream& os, const ReportContext& c) {
     a.fail += x.status == "fail";
     a.error += x.status == "error";
     for (std::size_t k = 0; k < std::size(kAggregated); ++k)
-      if (auto m = x.metrics.find(kAggregated[k]); m != x.metrics.end() && m->is_number()) a.values[k].push_back(m->get<double>());
+      if (auto m = x.metrics.find(kAggregated[k].key); m != x.metrics.end() && m->is_number()) a.values[k].push_back(m->get<double>());
   }
-  os << "<h2>Families</h2>\n<table><tr><th>family</th><th>runs</th><th>pass</th><th>fail</th><th>error</th><th>pass rate</th>"
-        "<th>impact rel. speed m/s<br>median / max</th><th>peak tension N<br>median / max</th><th>miss m<br>median / max</th></tr>\n";
+  os << "<h2>Families</h2>\n<table><tr><th>family</th><th>runs</th><th>pass</th><th>fail</th><th>error</th><th>pass rate</th>";
+  for (const Aggregated& col : kAggregated) os << "<th>" << col.heading << "<br>median / max</th>";
+  os << "</tr>\n";
   for (const auto& f : order) {
     FamilyAgg& a = agg[f];
     os << "<tr><td>" << esc(f) << "</td><td>" << a.runs << "</td><td>" << a.pass << "</td><td>" << a.fail << "</td><td>" << a.error
        << "</td><td style=\"background:" << html::pass_colour(a.runs ? static_cast<double>(a.pass) / a.runs : 0) << ";color:#fff\">"
-       << fixed(a.runs ? 100.0 * a.pass / a.runs : 0, 1) << " %</td><td>" << median_max(a.values[0], 2) << "</td><td>"
-       << median_max(a.values[1], 1) << "</td><td>" << median_max(a.values[2], 2) << "</td></tr>\n";
+       << fixed(a.runs ? 100.0 * a.pass / a.runs : 0, 1) << " %</td>";
+    for (std::size_t k = 0; k < std::size(kAggregated); ++k) os << "<td>" << median_max(a.values[k], kAggregated[k].precision) << "</td>";
+    os << "</tr>\n";
   }
   os << "</table>\n";
 }

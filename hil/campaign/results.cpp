@@ -30,6 +30,7 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
   put("net_speed_at_impact_mps", m.net_speed_at_impact_mps);
   put("miss_distance_m", m.miss_distance_m);
   put("peak_tension_n", m.peak_tension_n);
+  put("arrest_peak_tension_n", m.arrest_peak_tension_n);
   put("min_vehicle_separation_m", m.min_vehicle_separation_m);
   put("sim_time_s", m.sim_time_s);
   put("wall_time_s", m.wall_time_s);

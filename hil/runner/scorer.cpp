@@ -51,6 +51,7 @@ void Scorer::observe_truth(const sim::Truth& t) {
     }
     max_abs_wire_force_n_ = std::max(max_abs_wire_force_n_, v3(w.force_ned_n).norm());
   }
+  arrest_.observe(t, p.course_rad());
   tension_z_.push_back({t.t_s, {t.wires[0].force_ned_n[2], t.wires[1].force_ned_n[2]}});
   observe_steady(t.t_s, tension_z_.back().second);
   impact_ = t.impact;
@@ -181,6 +182,11 @@ nlohmann::json Scorer::to_json() const {
   }
   j["peak_tension_n"] = {peak_tension_n_[0], peak_tension_n_[1]};
   j["peak_tension_t_s"] = {peak_tension_t_s_[0], peak_tension_t_s_[1]};
+  // The arrest alone (the net's first snap, sim::ArrestWindow): its peak is well posed where the
+  // whole run's, often a later snap, is chaotic (docs/SIMULATOR.md "Convergence" (e)).
+  j["arrest_peak_tension_n"] = arrest_.hooked() ? nlohmann::json{arrest_.peak_tension_n()[0], arrest_.peak_tension_n()[1]}
+                                                : nlohmann::json(nullptr);
+  j["arrest_end_s"] = arrest_.arrested() ? nlohmann::json(arrest_.end_s()) : nlohmann::json(nullptr);
   // Steady vertical tension (paper Fig. 10): the mean vertical wire force over the settled window
   // after END, and whether and when the swing settled (steady_state(), docs/HIL.md "Settling").
   const SteadyTension st = steady_state();

@@ -392,6 +392,38 @@ TEST(Report, WindEnvelopeByTurbulenceSpeedAndRelativeDirection) {
   EXPECT_EQ(report_html(calm, std::nullopt, "", "").find("Wind envelope"), std::string::npos);
 }
 
+// The arrest's peak (the first snap): the max over the wires like peak_tension_n, carried into
+// results.json; optional, as summaries from before it and runs without a hook (null) lack it.
+TEST(Criteria, ArrestPeakIsAnOptionalMetric) {
+  const nlohmann::json s = {{"caught", true}, {"peak_tension_n", {80.0, 120.0}}, {"arrest_peak_tension_n", {70.0, 95.0}}};
+  const RunMetrics m = extract_metrics(s);
+  ASSERT_TRUE(m.arrest_peak_tension_n);
+  EXPECT_DOUBLE_EQ(*m.arrest_peak_tension_n, 95.0);
+  EXPECT_DOUBLE_EQ(metrics_to_json(m)["arrest_peak_tension_n"].get<double>(), 95.0);
+  nlohmann::json no_hook = s;
+  no_hook["arrest_peak_tension_n"] = nullptr;
+  nlohmann::json old = s;
+  old.erase("arrest_peak_tension_n");
+  for (const nlohmann::json& x : {no_hook, old}) {
+    const RunMetrics o = extract_metrics(x);
+    EXPECT_FALSE(o.arrest_peak_tension_n) << x.dump();
+    EXPECT_FALSE(metrics_to_json(o).contains("arrest_peak_tension_n")) << x.dump();
+    EXPECT_DOUBLE_EQ(*o.peak_tension_n, 120.0);
+  }
+}
+
+TEST(Report, FamiliesAggregateTheArrestPeakBesideThePeak) {
+  CampaignResults r = sample_results({{"a-0000", "pass"}, {"a-0001", "pass"}, {"a-0002", "pass"}, {"a-0003", "pass"}});
+  r.runs[0].metrics["arrest_peak_tension_n"] = 80.0;
+  r.runs[1].metrics["arrest_peak_tension_n"] = 110.0;
+  r.runs[2].metrics["arrest_peak_tension_n"] = 90.0;  // a-0003: from a runner without the field
+  const std::string html = report_html(r, std::nullopt, "", "");
+  EXPECT_NE(html.find("<th>peak tension N<br>median / max</th><th>arrest peak tension N<br>median / max</th>"), std::string::npos)
+      << html;
+  // peak 100 N in every run; the arrest's median and max over the three runs that have it.
+  EXPECT_NE(html.find("<td>100.0 / 100.0</td><td>90.0 / 110.0</td>"), std::string::npos) << html;
+}
+
 // An aborted attempt the aircraft hits fails the run, whatever the family's criteria.
 TEST(Criteria, HitAfterAbortAlwaysFails) {
   nlohmann::json s = {{"caught", true}, {"hit_after_abort", true}, {"state_at_impact", "ABORT"}};

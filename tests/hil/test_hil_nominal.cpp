@@ -50,6 +50,22 @@ TEST_F(NominalCatch, CaughtAtSevenMetresPerSecondInsideTheNet) {
   EXPECT_TRUE(a["finite"].get<bool>());
 }
 
+// The arrest (the net's first snap, sim::ArrestWindow) as summary.json reports it: inside the
+// whole run's peak (the same truths, a sub-window), a real load, and over well before the swing.
+TEST_F(NominalCatch, TheArrestPeakIsPartOfTheWholeRunsPeak) {
+  ASSERT_TRUE(a["arrest_peak_tension_n"].is_array()) << a["arrest_peak_tension_n"];
+  for (int i = 0; i < 2; ++i) {
+    const double arrest_n = a["arrest_peak_tension_n"][i].get<double>();
+    EXPECT_GT(arrest_n, 0.0) << "wire " << i;
+    // A snap, not the hanging load (measured 135 / 141 N against 18 N).
+    EXPECT_GT(arrest_n, 2.0 * a["steady_tension_z_n"][i].get<double>()) << "wire " << i;
+    EXPECT_LE(arrest_n, a["peak_tension_n"][i].get<double>()) << "wire " << i;
+  }
+  ASSERT_TRUE(a["arrest_end_s"].is_number()) << a["arrest_end_s"];
+  EXPECT_GT(a["arrest_end_s"].get<double>(), 0.0);  // measured 1.0 s (the impact's dt 0.37 s)
+  EXPECT_LT(a["arrest_end_s"].get<double>(), 2.0);
+}
+
 TEST_F(NominalCatch, SupervisorFollowsThePaperSequence) {
   std::vector<std::string> states;
   for (const auto& s : a["supervisor_states"]) states.push_back(s[1].get<std::string>());

@@ -3,10 +3,10 @@
 // ADC's conversion average over 1 / rate_sps, then the node firmware's FIR, fw::Decimator), the
 // impulse on the net, and the steady vertical tension per wire once the swing has settled
 // (two consecutive 2 s windows within 0.5 %), with whether it settled. Also the peak of the
-// ARREST alone (the first snap: from the first hook until the aircraft first stops moving ahead
-// of the formation, i.e. the net's first maximum stretch, + kArrestGraceS for the filter's delay),
-// apart from the whole run's peak, which after the arrest can be a later snap of the aircraft
-// thrown about in the net (docs/SIMULATOR.md "Convergence").
+// ARREST alone (the first snap), raw and filtered, apart from the whole run's peak, which after
+// the arrest can be a later snap of the aircraft thrown about in the net (docs/SIMULATOR.md
+// "Convergence"); the window is production's, sim::ArrestWindow (netrec/sim/arrest_window.h),
+// the one netrec-hil's summary.json reports.
 #pragma once
 
 #include <algorithm>
@@ -18,6 +18,7 @@
 
 #include "catch_fixture.h"
 #include "netrec/fw/decimator.h"
+#include "netrec/sim/arrest_window.h"
 #include "netrec/sim/world.h"
 
 namespace netrec::sim::test {
@@ -43,15 +44,16 @@ class CatchMeter {
  public:
   explicit CatchMeter(const SimConfig& cfg)
       : lc_rate_sps_(cfg.sensors.load_cell.rate_sps),
-        course_{std::cos(cfg.aircraft.course_deg * kDegToRad), std::sin(cfg.aircraft.course_deg * kDegToRad)} {}
+        course_rad_(cfg.aircraft.course_deg * kDegToRad) {}
 
   // After every World::step() (one physics step).
   void observe(const Truth& t) {
     m_.finite &= t.finite;
-    const bool in_arrest = in_arrest_phase(t);
+    const bool in_arrest = arrest_.observe(t, course_rad_);
+    m_.arrest_end_s = arrest_.end_s();
     for (int i = 0; i < 2; ++i) {
       m_.peak_tension_n[i] = std::max(m_.peak_tension_n[i], t.wires[i].tension_n);
-      if (in_arrest) m_.arrest_peak_tension_n[i] = std::max(m_.arrest_peak_tension_n[i], t.wires[i].tension_n);
+      m_.arrest_peak_tension_n[i] = arrest_.peak_tension_n()[static_cast<std::size_t>(i)];
       conv_sum_[i] += t.wires[i].tension_n;
     }
     ++conv_n_;
@@ -108,29 +110,13 @@ class CatchMeter {
 
   static constexpr double kWindowS = 2.0;
   static constexpr double kSettleTolerance = 0.005;
-  // After the aircraft's first rest relative to the formation: the FIR's group delay (~1 ms at
-  // 2 kSPS) and the ADC's conversion average, with margin.
-  static constexpr double kArrestGraceS = 0.02;
 
  private:
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-  // From the first hook until kArrestGraceS after the aircraft's along-course velocity first drops
-  // to the formation's (the mean of the two multirotors'): the net's first maximum stretch.
-  bool in_arrest_phase(const Truth& t) {
-    if (t.first_hook_t_s < 0) return false;
-    const double since_hook_s = t.t_s - t.first_hook_t_s;
-    if (m_.arrest_end_s < 0) {
-      auto along = [&](const std::array<double, 3>& v) { return course_[0] * v[0] + course_[1] * v[1]; };
-      const double formation = 0.5 * (along(t.multirotors[0].velocity_ned_mps) + along(t.multirotors[1].velocity_ned_mps));
-      if (along(t.aircraft.velocity_ned_mps) <= formation) m_.arrest_end_s = since_hook_s;
-      return true;
-    }
-    return since_hook_s <= m_.arrest_end_s + kArrestGraceS;
-  }
-
   double lc_rate_sps_;
-  std::array<double, 2> course_;  // unit vector of the runway, north/east
+  double course_rad_;  // the runway's (the aircraft's planned course)
+  sim::ArrestWindow arrest_;
   CatchMetrics m_;
   fw::Decimator fir_[2]{fw::Decimator(2), fw::Decimator(2)};  // the node default (node_config.h)
   double conv_sum_[2] = {0, 0};

@@ -17,6 +17,9 @@ struct RunMetrics {
   std::optional<double> net_speed_at_impact_mps;
   std::optional<double> miss_distance_m;
   std::optional<double> peak_tension_n;  // max over the wires
+  // The arrest's (first snap's) peak, max over the wires; absent in summaries from before it
+  // existed and when the aircraft never hooked (summary null).
+  std::optional<double> arrest_peak_tension_n;
   std::optional<double> min_vehicle_separation_m;
   std::optional<double> sim_time_s, wall_time_s, real_time_factor;
   bool aborted = false;

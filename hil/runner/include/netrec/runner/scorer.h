@@ -1,6 +1,6 @@
 // Scores one catch from the simulator's truth and the controller's outputs: everything
-// summary.json reports about the physics (caught, impact speeds, miss distance, tensions,
-// separations, supervisor states). Pure: fed in time order, reads no clock.
+// summary.json reports about the physics (caught, impact speeds, miss distance, tensions, the
+// arrest's peak, separations, supervisor states). Pure: fed in time order, reads no clock.
 #pragma once
 
 #include <array>
@@ -12,6 +12,7 @@
 
 #include "netrec/control/path_frame.h"
 #include "netrec/control/recovery_controller.h"
+#include "netrec/sim/arrest_window.h"
 #include "netrec/sim/truth.h"
 
 namespace netrec::runner {
@@ -71,6 +72,7 @@ class Scorer {
   std::optional<double> crossing_t_s_;
   std::array<double, 2> peak_tension_n_{0, 0};
   std::array<double, 2> peak_tension_t_s_{0, 0};
+  sim::ArrestWindow arrest_;  // on the runway flown (cfg_.path, turned by observe_controller)
   std::vector<std::pair<double, std::array<double, 2>>> tension_z_;  // (t, vertical force per wire)
   void observe_steady(double t_s, const std::array<double, 2>& fz);
   SteadyTension steady_;                       // settled / window means, updated per window
