@@ -114,6 +114,21 @@ Verdict judge(const RunMetrics& m, const Criteria& c) {
   } else if (m.aborted) {
     f.push_back("unexpected ABORT: " + m.abort_reason);
   }
+  // A catch must be a controlled one. state_at_impact is the supervisor state of the last
+  // controller step before the first truth with a hook (runner::Scorer). For a catch the
+  // along-track profile flew that is START: the supervisor enters CATCH (from START only) once the
+  // aircraft's centre of mass has crossed the net plane (catch_rule "net_area";
+  // "net_area_and_tension" then also waits for the wires' tension rise), and the nose hook, 0.38 m
+  // ahead of it (sim HookConfig), has reached the net before; were CATCH entered in the step the hook
+  // shows, the state recorded is still the one before that step (the 6 caught runs of smoke.toml:
+  // START). A hook in STANDBY, APPROACH or INIT is an aircraft flying into a net that was held, not
+  // driven, however fine its speeds. A hook in ABORT/STOP is hit_after_abort's failure below, not
+  // reported twice.
+  if (c.caught.value_or(false) && m.caught.value_or(false) && !m.hit_after_abort) {
+    if (m.state_at_impact.empty()) f.push_back("state_at_impact: missing in summary.json");
+    else if (m.state_at_impact != "START")
+      f.push_back("state_at_impact: the aircraft hit the net in " + m.state_at_impact + ", not in START (an uncontrolled catch)");
+  }
   // Always judged: an aborted attempt must never end with the aircraft in the net.
   if (m.hit_after_abort) f.push_back("hit_after_abort: the aircraft hit the net in " + m.state_at_impact);
   v.pass = f.empty();

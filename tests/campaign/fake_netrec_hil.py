@@ -60,6 +60,7 @@ def main(argv):
         "steady_tension_z_n": [18.0, 18.1],
         "min_vehicle_separation_m": 4.8 - 0.1 * wind,
         "supervisor_states": states,
+        "state_at_impact": None if aborted else "START",
         "impact_t_s": t_imp,
         "sim_time_s": 22.0,
         "wall_time_s": 0.05,

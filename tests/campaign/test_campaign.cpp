@@ -202,7 +202,7 @@ TEST(Criteria, JudgesEachCriterion) {
   c.max_peak_tension_n = 150.0;
   c.min_vehicle_separation_m = 2.0;
   nlohmann::json s = {{"caught", true}, {"impact_relative_speed_mps", 8.0}, {"peak_tension_n", {80.0, 120.0}},
-                      {"min_vehicle_separation_m", 4.5},
+                      {"min_vehicle_separation_m", 4.5}, {"state_at_impact", "START"},
                       {"supervisor_states", {{0.0, "STANDBY", ""}, {5.0, "START", ""}, {9.0, "CATCH", "impact"}, {12.0, "END", ""}}}};
   EXPECT_TRUE(judge(extract_metrics(s), c).pass);
   EXPECT_DOUBLE_EQ(*extract_metrics(s).peak_tension_n, 120.0);
@@ -422,6 +422,36 @@ TEST(Report, FamiliesAggregateTheArrestPeakBesideThePeak) {
       << html;
   // peak 100 N in every run; the arrest's median and max over the three runs that have it.
   EXPECT_NE(html.find("<td>100.0 / 100.0</td><td>90.0 / 110.0</td>"), std::string::npos) << html;
+}
+
+// Where a catch is expected, it must have been flown: the aircraft hit the net in START (the
+// along-track profile running). A net held in STANDBY that the aircraft flies into is caught
+// with fine speeds, and fails.
+TEST(Criteria, ACatchMustHitTheNetInStart) {
+  Criteria c;
+  c.caught = true;
+  c.max_impact_relative_speed_mps = 10.0;
+  const nlohmann::json s = {{"caught", true}, {"impact_relative_speed_mps", 8.0}, {"state_at_impact", "START"},
+                            {"supervisor_states", {{0.0, "STANDBY", ""}, {5.0, "START", ""}, {9.0, "CATCH", "impact"}}}};
+  auto failures = [&](const nlohmann::json& patch, const Criteria& cr) {
+    nlohmann::json x = s;
+    x.merge_patch(patch);  // a null value removes the key
+    return judge(extract_metrics(x), cr).failures;
+  };
+  EXPECT_TRUE(failures(nlohmann::json::object(), c).empty());
+  const std::vector<std::string> standby = {"state_at_impact: the aircraft hit the net in STANDBY, not in START (an uncontrolled catch)"};
+  EXPECT_EQ(failures({{"state_at_impact", "STANDBY"}, {"supervisor_states", {{0.0, "STANDBY", ""}}}}, c), standby);
+  EXPECT_EQ(failures({{"state_at_impact", "APPROACH"}}, c).size(), 1u);
+  EXPECT_EQ(failures({{"state_at_impact", nullptr}}, c), std::vector<std::string>{"state_at_impact: missing in summary.json"});
+  nlohmann::json null_state = s;
+  null_state["state_at_impact"] = nullptr;  // a summary without a hook writes null
+  EXPECT_EQ(judge(extract_metrics(null_state), c).failures, std::vector<std::string>{"state_at_impact: missing in summary.json"});
+  // Not judged where no catch is expected ("any") or none happened (then "caught" fails alone).
+  EXPECT_TRUE(failures({{"state_at_impact", "STANDBY"}}, Criteria{}).empty());
+  EXPECT_EQ(failures({{"caught", false}, {"state_at_impact", "STANDBY"}}, c).size(), 1u);
+  // A hook in ABORT is hit_after_abort's one failure.
+  EXPECT_EQ(failures({{"state_at_impact", "ABORT"}, {"hit_after_abort", true}}, c),
+            std::vector<std::string>{"hit_after_abort: the aircraft hit the net in ABORT"});
 }
 
 // An aborted attempt the aircraft hits fails the run, whatever the family's criteria.

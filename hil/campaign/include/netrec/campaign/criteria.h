@@ -24,7 +24,7 @@ struct RunMetrics {
   std::optional<double> sim_time_s, wall_time_s, real_time_factor;
   bool aborted = false;
   bool hit_after_abort = false;  // the aircraft hit the net while the supervisor was in ABORT/STOP
-  std::string state_at_impact;
+  std::string state_at_impact;  // supervisor state at the first hook ("" = absent or null)
   std::string abort_reason;
   std::string final_state;
 };
