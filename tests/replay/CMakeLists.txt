@@ -6,8 +6,11 @@ if(TARGET netrec_runner)
   netrec_add_gtest(NAME test_replay_sources SOURCES test_replay_sources.cpp LIBS netrec_runner LABELS integration)
   add_dependencies(test_replay_sources netrec-controller netrec-replay)
   if(TARGET netrec_bundle)
-    netrec_add_gtest(NAME test_replay_bundle SOURCES test_replay_bundle.cpp LIBS netrec_runner netrec_bundle LABELS integration)
-    add_dependencies(test_replay_bundle netrec-replay)
+    # It reads the bundle's MAVLink tlog: only where the MAVLink component was generated (pymavlink).
+    if(TARGET netrec_mavlink)
+      netrec_add_gtest(NAME test_replay_bundle SOURCES test_replay_bundle.cpp LIBS netrec_runner netrec_bundle LABELS integration)
+      add_dependencies(test_replay_bundle netrec-replay)
+    endif()
     netrec_add_gtest(NAME test_time_alignment SOURCES test_time_alignment.cpp LIBS netrec_bundle LABELS unit)
     netrec_add_gtest(NAME test_bundle_manifest SOURCES test_bundle_manifest.cpp LIBS netrec_bundle LABELS unit)
     netrec_add_fuzzer(NAME fuzz_bundle_manifest SOURCES fuzz_bundle_manifest.cpp LIBS netrec_bundle

@@ -46,10 +46,18 @@ TEST(ArrestWindow, OpensAtTheHookAndClosesTheGraceAfterTheAircraftStops) {
   ArrestWindow w;
   for (int k = 1; k <= 2000; ++k) {
     const bool in = w.observe(truth_at(k, true, {1, 0}, {0, 0}, tension_profile_n), 0.0);
-    if (k < kHookStep) EXPECT_FALSE(in) << k;
-    if (k >= kHookStep && k <= 1219) EXPECT_TRUE(in) << k;  // until 0.2 s + kGraceS after the hook
-    if (k >= 1221) EXPECT_FALSE(in) << k;
-    if (k == 1199) EXPECT_FALSE(w.arrested());  // 7.04 m/s: still ahead of the formation
+    if (k < kHookStep) {
+      EXPECT_FALSE(in) << k;
+    }
+    if (k >= kHookStep && k <= 1219) {
+      EXPECT_TRUE(in) << k;  // until 0.2 s + kGraceS after the hook
+    }
+    if (k >= 1221) {
+      EXPECT_FALSE(in) << k;
+    }
+    if (k == 1199) {
+      EXPECT_FALSE(w.arrested());  // 7.04 m/s: still ahead of the formation
+    }
   }
   ASSERT_TRUE(w.arrested());
   EXPECT_TRUE(w.hooked());
