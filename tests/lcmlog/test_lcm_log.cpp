@@ -2,7 +2,9 @@
 // written by LCM's example writer; truncation, garbage and kill-safety.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
+#include <functional>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -180,32 +182,56 @@ TEST(LcmLog, ResyncsAfterGarbageAndCorruptHeaders) {
   }
 }
 
-TEST(LcmLog, AcknowledgedEventsSurviveSigkill) {
-  const auto p = temp_path("killed.lcmlog");
+namespace {
+
+// A writer process that reports each acknowledgement as one byte on a pipe, then waits to be
+// killed: the parent reads the bytes until the child's end closes or `until` arrives, SIGKILLs
+// it and returns the bytes it read. The body returns non-zero on failure (the child's exit code);
+// it must leave its writer open (allocated, never deleted), or its destructor commits and syncs.
+std::string run_writer_then_sigkill(const std::function<int(int ack_fd)>& body, int& status) {
   int pipefd[2];
-  ASSERT_EQ(::pipe(pipefd), 0);
+  if (::pipe(pipefd) != 0) return "pipe failed";
   const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
+  if (child < 0) return "fork failed";
   if (child == 0) {
     ::close(pipefd[0]);
-    LcmLogWriter w(p.string());
-    for (int i = 0; i < 100; ++i) {
-      w.append("CH", payload(i % 5), i);
-      const char ack = 'a';
-      if (::write(pipefd[1], &ack, 1) != 1) ::_exit(3);  // acknowledge event i to the parent
-    }
+    const int rc = body(pipefd[1]);
+    if (rc != 0) ::_exit(rc);
+    const char done = 'q';
+    if (::write(pipefd[1], &done, 1) != 1) ::_exit(3);
     ::pause();  // never closes or syncs: only the kernel has the data
     ::_exit(0);
   }
   ::close(pipefd[1]);
-  int acked = 0;
-  char c;
-  while (acked < 100 && ::read(pipefd[0], &c, 1) == 1) ++acked;
+  std::string acks;
+  char c = 0;
+  while (::read(pipefd[0], &c, 1) == 1 && c != 'q') acks += c;
+  if (c == 'q') acks += c;
   ::kill(child, SIGKILL);
-  int st = 0;
-  ::waitpid(child, &st, 0);
+  ::waitpid(child, &status, 0);
   ::close(pipefd[0]);
+  return acks;
+}
+
+bool ack(int fd, char c) { return ::write(fd, &c, 1) == 1; }
+
+}  // namespace
+
+TEST(LcmLog, AcknowledgedEventsSurviveSigkill) {
+  const auto p = temp_path("killed.lcmlog");
+  int st = 0;
+  const std::string acks = run_writer_then_sigkill(
+      [&](int fd) {
+        auto* w = new LcmLogWriter(p.string());  // never closed: the child is killed
+        for (int i = 0; i < 100; ++i) {
+          w->append("CH", payload(i % 5), i);
+          if (!ack(fd, 'a')) return 3;  // acknowledge event i to the parent
+        }
+        return 0;
+      },
+      st);
   const auto f = read_lcm_log(p.string());
+  const auto acked = static_cast<int>(std::count(acks.begin(), acks.end(), 'a'));
   EXPECT_EQ(static_cast<int>(f.events.size()), acked);
   EXPECT_EQ(acked, 100);
   EXPECT_FALSE(f.stats.truncated);
@@ -213,41 +239,26 @@ TEST(LcmLog, AcknowledgedEventsSurviveSigkill) {
 
 // Group commit (lockstep runs): events are acknowledged when commit() returns, not before. A
 // child commits "ticks" of 7 events and reports each commit; SIGKILLed after the 10th with a
-// half tick queued, the file holds exactly the 70 committed events, whole, and nothing queued.
+// part tick queued, the file holds exactly the 70 committed events, whole, and nothing queued.
 TEST(LcmLog, GroupCommitAcknowledgesAtCommitAndSurvivesSigkill) {
   const auto p = temp_path("group.lcmlog");
-  int pipefd[2];
-  ASSERT_EQ(::pipe(pipefd), 0);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::close(pipefd[0]);
-    LcmLogWriter w(p.string(), {.group_commit = true});
-    int64_t t = 0;
-    for (int tick = 0; tick < 10; ++tick) {
-      for (int i = 0; i < 7; ++i) w.append("CH", payload(i), t++);
-      if (tick == 0 && fs::file_size(p) != 0) ::_exit(4);  // queued, not written
-      w.commit();
-      const char ack = 'c';
-      if (::write(pipefd[1], &ack, 1) != 1) ::_exit(3);
-    }
-    for (int i = 0; i < 3; ++i) w.append("CH", payload(i), t++);  // queued, never committed
-    const char done = 'q';
-    if (::write(pipefd[1], &done, 1) != 1) ::_exit(3);
-    ::pause();
-    ::_exit(0);
-  }
-  ::close(pipefd[1]);
-  int commits = 0;
-  char c = 0;
-  while (::read(pipefd[0], &c, 1) == 1 && c == 'c') ++commits;
-  ::kill(child, SIGKILL);
   int st = 0;
-  ::waitpid(child, &st, 0);
-  ::close(pipefd[0]);
+  const std::string acks = run_writer_then_sigkill(
+      [&](int fd) {
+        auto* w = new LcmLogWriter(p.string(), {.group_commit = true});  // never closed: killed
+        int64_t t = 0;
+        for (int tick = 0; tick < 10; ++tick) {
+          for (int i = 0; i < 7; ++i) w->append("CH", payload(i), t++);
+          if (tick == 0 && fs::file_size(p) != 0) return 4;  // queued, not written
+          w->commit();
+          if (!ack(fd, 'c')) return 3;
+        }
+        for (int i = 0; i < 3; ++i) w->append("CH", payload(i), t++);  // queued, never committed
+        return 0;
+      },
+      st);
   ASSERT_TRUE(WIFSIGNALED(st)) << "child exited with " << WEXITSTATUS(st) << " (4: the queue was written early)";
-  EXPECT_EQ(commits, 10);
-  EXPECT_EQ(c, 'q');
+  EXPECT_EQ(acks, std::string(10, 'c') + "q");
   const auto f = read_lcm_log(p.string());
   ASSERT_EQ(f.events.size(), 70u);
   EXPECT_FALSE(f.stats.truncated);
