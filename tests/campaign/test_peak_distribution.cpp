@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "netrec/testsupport/shell.h"
 
@@ -105,21 +107,20 @@ TEST_F(PeakDistribution, QuantilesMatchNumpyAndOnlyCaughtRunsCount) {
 TEST_F(PeakDistribution, BadInputExitsTwoNamingTheFile) {
   add_run("a", 0, 100, 120);
   write_results();
-  std::ofstream(dir_ / "runs" / "a-0" / "summary.json") << "{\"caught\": true, \"peak_tension_n\": [1,";
-  auto r = run_shell(kScript + " " + dir_.string() + " 2>&1");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("a-0/summary.json"), std::string::npos) << r.out;
-  std::ofstream(dir_ / "runs" / "a-0" / "summary.json") << "{\"caught\": true, \"peak_tension_n\": \"high\"}";
-  r = run_shell(kScript + " " + dir_.string() + " 2>&1");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("'peak_tension_n' is not an array of numbers"), std::string::npos) << r.out;
-  r = run_shell(kScript + " " + (dir_ / "nothing-here").string() + " 2>&1");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("nothing-here/results.json"), std::string::npos) << r.out;
-  std::ofstream(dir_ / "runs" / "a-0" / "summary.json") << "{\"caught\": true, \"peak_tension_n\": [100, 120]}";
-  r = run_shell(kScript + " " + dir_.string() + " --reference nope 2>&1");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("no such family"), std::string::npos) << r.out;
+  const fs::path summary = dir_ / "runs" / "a-0" / "summary.json";
+  // (summary text or "" to keep it, arguments, what the error must say)
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {R"({"caught": true, "peak_tension_n": [1,)", dir_.string(), "a-0/summary.json"},
+      {R"({"caught": true, "peak_tension_n": "high"})", dir_.string(), "'peak_tension_n' is not an array of numbers"},
+      {"", (dir_ / "nothing-here").string(), "nothing-here/results.json"},
+      {R"({"caught": true, "peak_tension_n": [100, 120]})", dir_.string() + " --reference nope", "no such family"},
+  };
+  for (const auto& [text, args, says] : cases) {
+    if (!text.empty()) std::ofstream(summary) << text;
+    const auto r = run_shell(kScript + " " + args + " 2>&1");
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+  }
 }
 
 }  // namespace
