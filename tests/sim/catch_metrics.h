@@ -35,6 +35,10 @@ struct CatchMetrics {
   double model_impulse_ns = 0;                 // eq. 25 at the simulated dt
   double impact_dt_s = 0;
   double steady_vertical_n[2] = {0, 0};
+  // Where the aircraft rests between the two multirotors at the last window's end, across the
+  // formation: 1 under multirotor 1, 0 under multirotor 2 (the lever rule of the steady split: a
+  // chaotic catch can leave it off centre, and then the wires share its weight unequally).
+  double aircraft_share_mr1 = 0.5;
   bool settled = false;
   double settled_t_s = 0;
   double sim_s = 0;
@@ -93,6 +97,7 @@ class CatchMeter {
           }
         }
         for (int i = 0; i < 2; ++i) m_.steady_vertical_n[i] = mean[i];
+        m_.aircraft_share_mr1 = share_across(t);
         prev_ = mean;
         have_prev_ = true;
         win_sum_ = {0, 0};
@@ -113,6 +118,15 @@ class CatchMeter {
 
  private:
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+  // The aircraft's horizontal position projected on the line from multirotor 2 to 1, as a fraction.
+  static double share_across(const Truth& t) {
+    const auto& p1 = t.multirotors[0].position_ned_m;
+    const auto& p2 = t.multirotors[1].position_ned_m;
+    const auto& pa = t.aircraft.position_ned_m;
+    const double ux = p1[0] - p2[0], uy = p1[1] - p2[1], len2 = ux * ux + uy * uy;
+    return len2 > 0 ? ((pa[0] - p2[0]) * ux + (pa[1] - p2[1]) * uy) / len2 : 0.5;
+  }
 
   double lc_rate_sps_;
   double course_rad_;  // the runway's (the aircraft's planned course)

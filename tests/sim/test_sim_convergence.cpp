@@ -63,13 +63,23 @@ TEST(SimConvergence, PaperCatchConvergesInNetResolutionAndStep) {
   const test::CatchMetrics fine = fly(21, 13, 1000.0);
   const test::CatchMetrics fast = fly(11, 7, 2000.0);
   SimConfig cfg;
-  const double steady = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * cfg.world.gravity_mps2 +
-                        cfg.wires.material.linear_density_kgpm * cfg.wires.length_m * cfg.world.gravity_mps2;
+  const double g = cfg.world.gravity_mps2;
+  const double cord_n = cfg.wires.material.linear_density_kgpm * cfg.wires.length_m * g;
+  const double steady = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * g + cord_n;
   for (const auto* m : {&base, &fine, &fast}) {
     ASSERT_TRUE(m->finite);
     ASSERT_TRUE(m->caught);
     EXPECT_TRUE(m->settled);
-    for (int i = 0; i < 2; ++i) EXPECT_NEAR(m->steady_vertical_n[i], steady, 0.03 * steady) << "wire " << i;
+    // The statics of the hung net: the wires carry the whole weight, and share the aircraft's by
+    // the lever rule of where it came to rest across the formation (a catch can leave it off
+    // centre: the sanitizer build's bits, a different chaotic history, left it 0.15 m toward
+    // multirotor 2 at 11x7, 17.19 / 18.90 N). Centred, both are the paper's 18.03 N (+ the cord).
+    EXPECT_NEAR(m->steady_vertical_n[0] + m->steady_vertical_n[1], 2 * steady, 0.02 * steady);
+    const double share[2] = {m->aircraft_share_mr1, 1.0 - m->aircraft_share_mr1};
+    for (int i = 0; i < 2; ++i) {
+      const double lever = 0.5 * cfg.net_mass_kg() * g + share[i] * cfg.aircraft.mass_kg * g + cord_n;
+      EXPECT_NEAR(m->steady_vertical_n[i], lever, 0.03 * steady) << "wire " << i << ", aircraft share " << share[i];
+    }
   }
   expect_close(base, fine, "twice as fine a net");
   expect_close(base, fast, "2 kHz");
