@@ -52,7 +52,9 @@ struct Case {
 };
 
 const std::string kMissing = "/nonexistent/netrec/input.toml";
-const std::string kOut = fs::temp_directory_path().string() + "/netrec_cli_contract_out";
+// In the build folder: the cases are built at static initialisation, before the test main points
+// TMPDIR at this binary's scratch folder, so a temp path here landed in /tmp and stayed there.
+const std::string kOut = std::string(NETREC_BINARY_DIR) + "/cli_contract_out";
 
 std::vector<Case> cases() {
   const std::string s = src("hil/scenarios/paper-nominal.toml");
