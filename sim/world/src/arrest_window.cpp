@@ -18,12 +18,8 @@ bool ArrestWindow::in_window(const Truth& t, double course_rad) {
   hooked_ = true;
   const double since_hook_s = t.t_s - t.first_hook_t_s;
   if (end_s_ >= 0.0) return since_hook_s <= end_s_ + kGraceS;
-  // The unit vector is recomputed only when the course changes (a runway turned into the wind).
-  if (course_rad != course_rad_) {
-    course_rad_ = course_rad;
-    course_ = {std::cos(course_rad), std::sin(course_rad)};
-  }
-  auto along = [&](const std::array<double, 3>& v) { return course_[0] * v[0] + course_[1] * v[1]; };
+  const double c = std::cos(course_rad), s = std::sin(course_rad);  // only until the arrest ends
+  auto along = [&](const std::array<double, 3>& v) { return c * v[0] + s * v[1]; };
   const double formation_mps =
       0.5 * (along(t.multirotors[0].velocity_ned_mps) + along(t.multirotors[1].velocity_ned_mps));
   if (along(t.aircraft.velocity_ned_mps) <= formation_mps) end_s_ = since_hook_s;

@@ -20,7 +20,6 @@ MassSpringNet::MassSpringNet(std::vector<Vector3d> x_m, std::vector<double> mass
   }
   for (auto* a : {&tie_len2_m2_, &tie_len_m_, &tie_e_m_, &tie_q_m_, &tie_s_npm_}) a->assign(nt, 0.0);
   tie_d_m_.assign(nt, Vector3d::Zero());
-  tie_pulls_.assign(nt, 0);
   tie_rest_m_.resize(nt);
   tie_k_npm_.resize(nt);
   for (std::size_t i = 0; i < nt; ++i) {
@@ -204,23 +203,14 @@ void MassSpringNet::tie_forces() {
     }
     // T = max(0, k (e + q) + 0) as the scalar loop had it (its knot term, 0 here); per metre of d.
     s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * (e + q) + 0.0).max(0.0) / len, 0.0);
-    for (std::size_t i = 0; i < ties_.size(); ++i) {
-      if (tie_e_m_[i] <= 0) continue;  // slack: no force (the scalar loop's early-out)
-      const Vector3d fu = tie_s_npm_[i] * tie_d_m_[i];
-      f_[ties_[i].a] += fu;
-      f_[ties_[i].b] -= fu;
-    }
-    return;
   } else {
-    for (std::size_t i = 0; i < ties_.size(); ++i) {
-      // A slack elastic tie carries nothing (the old early-out on len2 <= rest^2, kept exact).
-      const double rest = tie_rest_m_[i];
-      tie_pulls_[i] = tie_e_m_[i] > 0 && tie_d_m_[i].squaredNorm() > rest * rest;
-      tie_s_npm_[i] = tie_pulls_[i] ? std::max(0.0, tie_k_npm_[i] * tie_e_m_[i] + 0.0) / tie_len_m_[i] : 0.0;
-    }
+    s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * e + 0.0).max(0.0) / len, 0.0);
   }
   for (std::size_t i = 0; i < ties_.size(); ++i) {
-    if (!tie_pulls_[i]) continue;
+    // Slack: no force. Without arms the scalar loop's early-out on len2 <= rest^2 is kept exactly
+    // (len2 still holds it there: only the arms reuse its storage).
+    const double rest = tie_rest_m_[i];
+    if (tie_e_m_[i] <= 0 || (!arms && tie_len2_m2_[i] <= rest * rest)) continue;
     const Vector3d fu = tie_s_npm_[i] * tie_d_m_[i];
     f_[ties_[i].a] += fu;
     f_[ties_[i].b] -= fu;

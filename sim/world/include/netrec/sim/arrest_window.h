@@ -16,7 +16,6 @@
 #pragma once
 
 #include <array>
-#include <limits>
 
 #include "netrec/sim/truth.h"
 
@@ -48,8 +47,6 @@ class ArrestWindow {
  private:
   bool in_window(const Truth& t, double course_rad);
 
-  double course_rad_ = std::numeric_limits<double>::quiet_NaN();  // course_ is of this one
-  std::array<double, 2> course_{1.0, 0.0};  // unit vector of the course, north/east
   double end_s_ = -1.0;
   bool hooked_ = false;
   std::array<double, 2> peak_tension_n_{0.0, 0.0};

@@ -200,10 +200,9 @@ class MassSpringNet {
   std::vector<double> tie_arm_force_m_, tie_arm_ext_m_;
   bool tie_arms_started_ = false;
   // tie_forces()' per-tie scratch: the vector a -> b, its squared length and length, the extension,
-  // the arm sum, the tension per metre of the vector, and whether the tie pulls.
+  // the arm sum and the tension per metre of the vector.
   std::vector<Eigen::Vector3d> tie_d_m_;
   std::vector<double> tie_len2_m2_, tie_len_m_, tie_rest_m_, tie_k_npm_, tie_e_m_, tie_q_m_, tie_s_npm_;
-  std::vector<unsigned char> tie_pulls_;
   ArmStep tie_step_;                           // the laws at the sub-step prepared last
   std::vector<ArmStep> cord_steps_, hook_steps_;
   double arm_step_h_s_ = -1.0;
