@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "netrec/lcmlog/lcm_log_event.h"
+#include "netrec/lcmlog/write_behind.h"
 
 namespace netrec::lcmlog {
 namespace {
@@ -24,6 +25,7 @@ void put64(std::vector<uint8_t>& b, int64_t v) {
 
 LcmLogWriter::LcmLogWriter(const std::string& path, LcmLogWriterPolicy policy)
     : path_(path), policy_(policy) {
+  if (!policy_.group_commit) policy_.write_behind = nullptr;  // every append() is acknowledged as it returns
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create LCM log: " + std::strerror(errno));
 }
@@ -57,24 +59,30 @@ int64_t LcmLogWriter::append(const std::string& channel, std::span<const uint8_t
 }
 
 void LcmLogWriter::commit() {
-  size_t done = 0;
-  while (done < pending_.size()) {
-    const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
-      throw std::runtime_error(path_ + ": write failed (events up to " + std::to_string(next_event_) +
-                               "): " + std::strerror(err));
-    }
-    done += static_cast<size_t>(n);
+  if (pending_.empty()) return;
+  if (policy_.write_behind != nullptr) {
+    // The queue goes to the thread whole; the next tick's events start a new one.
+    std::vector<uint8_t> bytes;
+    bytes.reserve(pending_.capacity());
+    bytes.swap(pending_);
+    const std::uint64_t offset = committed_bytes_;
+    committed_bytes_ += bytes.size();
+    policy_.write_behind->post_write(fd_, offset, std::move(bytes), path_ + ": write failed (events up to " + std::to_string(next_event_) + ")");
+    return;
   }
-  pending_.clear();
+  std::size_t done = 0;
+  const int err = write_all(fd_, pending_, done);
+  committed_bytes_ += done;
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
+  if (err != 0) {
+    throw std::runtime_error(path_ + ": write failed (events up to " + std::to_string(next_event_) + "): " + std::strerror(err));
+  }
 }
 
 void LcmLogWriter::sync() {
   if (fd_ < 0 || since_sync_ == 0) return;
   commit();
+  if (policy_.write_behind != nullptr) policy_.write_behind->drain();  // the writes before the sync
   if (::fdatasync(fd_) != 0) {
     throw std::runtime_error(path_ + ": fdatasync failed: " + std::strerror(errno));
   }

@@ -15,6 +15,7 @@
 #include "netrec/lcmlog/lcm_log_writer.h"
 #include "netrec/lcmlog/message_bus.h"
 #include "netrec/lcmlog/recorder.h"
+#include "netrec/lcmlog/write_behind.h"
 #include "netrec/runner/aircraft_command.h"
 #include "netrec/runner/output_files.h"
 #ifdef NETREC_HAVE_BUNDLE_WRITER
@@ -31,6 +32,37 @@ namespace netrec::runner {
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Ticks the recording thread may fall behind the loop before the loop waits for it: enough to
+// absorb a slow disk write or a busy second core, few enough that a killed run loses little
+// (docs/HIL.md).
+constexpr std::size_t kRecordingQueueTicks = 16;
+
+struct DrainOnExit {
+  lcmlog::WriteBehind& jobs;
+  ~DrainOnExit() {
+    try {
+      jobs.drain();
+    } catch (...) {
+      // Leaving through an exception already; the recording error is secondary.
+    }
+  }
+};
+
+#ifdef NETREC_HAVE_BUNDLE_WRITER
+// The flight-log bundle's share of a tick, in the order the loop had it in line (the period's
+// sensor outputs, then its CAN frames, then the commit), on the recording thread: the bundle is
+// touched by nothing else until the run drains that thread.
+void post_bundle_tick(lcmlog::WriteBehind& recording, BundleWriter& bundle, const sim::SensorBatch& batch,
+                      const sim::Truth& truth, std::vector<std::string>& can_lines) {
+  recording.post([&bundle, batch, truth, lines = std::move(can_lines)] {
+    bundle.observe(batch, truth);
+    for (const auto& line : lines) bundle.can_line(line);
+    bundle.commit();
+  });
+  can_lines.clear();  // moved-from: empty again for the next tick
+}
+#endif
 }  // namespace
 
 nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
@@ -40,16 +72,20 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   double t_physics = 0, t_sensors = 0, t_controller = 0, t_render = 0, t_io = 0;
 
   // Group commit: a controller tick's records reach the kernel together at the tick's end (one
-  // write(2) per file and tick instead of one per record, lcm_log_writer.h); a killed lockstep run
-  // keeps every tick before the one it was simulating, which the same seed reproduces.
-  OutputFiles files(opt.out_dir, sc.hil.gnss_format, "can0", /*group_commit=*/true);
+  // write(2) per file and tick instead of one per record, lcm_log_writer.h), written behind the
+  // loop by one thread that also encodes the flight-log bundle (write_behind.h): nothing in the
+  // loop waits for a record. A killed lockstep run keeps every tick but the few still queued,
+  // and the same seed reproduces those bit for bit. Declared first: the writers below use it
+  // until they close.
+  lcmlog::WriteBehind recording(kRecordingQueueTicks);
+  OutputFiles files(opt.out_dir, sc.hil.gnss_format, "can0", /*group_commit=*/true, &recording);
   {
     std::ofstream f(fs::path(opt.out_dir) / "scenario.toml");
     f << "# Effective scenario of this run (" << sc.path << " + overrides), for netrec-replay.\n" << sc.run_toml;
     if (!f) throw std::runtime_error(opt.out_dir + "/scenario.toml: cannot write");
   }
   lcmlog::InprocBus bus;
-  lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string(), {.group_commit = true});
+  lcmlog::LcmLogWriter log_writer((fs::path(opt.out_dir) / "run.lcmlog").string(), {.group_commit = true, .write_behind = &recording});
   lcmlog::Recorder recorder(bus, log_writer);
   // Fault: message loss on the controller's input channels, before anyone (recorder included)
   // sees them, so the log holds exactly what the controller received.
@@ -73,6 +109,8 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
 #ifdef NETREC_HAVE_BUNDLE_WRITER
   std::unique_ptr<BundleWriter> bundle;
   if (opt.bundle && sc.hil.sensors == "drivers") bundle = std::make_unique<BundleWriter>(sc, opt.out_dir, opt.seed);
+  // Should the loop throw, the recording thread must finish the bundle's jobs before the bundle goes.
+  const DrainOnExit bundle_jobs_done{recording};
 #endif
   // The aircraft's command channel (wave-off) -> the simulated fixed-wing.
   bus.subscribe(io::kAircraftCommandChannel, [&world, &sc](const lcmlog::BusMessage& m) {
@@ -81,10 +119,11 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   });
 
   RawSinks sinks;
+  std::vector<std::string> bundle_can_lines;  // this tick's frames, for the bundle's job
   sinks.can = [&](const std::string& line) {
     files.can_line(line);
 #ifdef NETREC_HAVE_BUNDLE_WRITER
-    if (bundle) bundle->can_line(line);
+    if (bundle) bundle_can_lines.push_back(line);
 #endif
   };
   sinks.gnss = [&files](int vehicle, const std::vector<uint8_t>& bytes) { files.gnss_bytes(vehicle, bytes); };
@@ -144,9 +183,6 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
     c0 = Clock::now();
     emitted.clear();
     const sim::SensorBatch batch = world.take_sensor_output();
-#ifdef NETREC_HAVE_BUNDLE_WRITER
-    if (bundle) bundle->observe(batch, truth);
-#endif
     pipeline->process(batch, truth, emitted);
     std::stable_sort(emitted.begin(), emitted.end(), [](const Emitted& a, const Emitted& b) { return a.t_us < b.t_us; });
     t_sensors += since(c0);
@@ -167,11 +203,12 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
     t_controller += since(c0);
     c0 = Clock::now();
     bus.dispatch(0);  // setpoints -> world, outputs -> recorder
-    log_writer.commit();  // the tick's records are acknowledged here
+    log_writer.commit();  // the tick's records go to the recording thread
     files.commit();
 #ifdef NETREC_HAVE_BUNDLE_WRITER
-    if (bundle) bundle->commit();
+    if (bundle) post_bundle_tick(recording, *bundle, batch, truth, bundle_can_lines);
 #endif
+    recording.flush();  // the tick's jobs, as one unit
     t_io += since(c0);
 
     scorer.observe_truth(truth);
@@ -199,12 +236,15 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   auto c0 = Clock::now();
   snaps.finish();
   t_render += since(c0);
+  c0 = Clock::now();
   log_writer.close();
   files.close();
+  recording.drain();  // the bundle's jobs; every record of the run is now acknowledged
   nlohmann::json bundle_info;
 #ifdef NETREC_HAVE_BUNDLE_WRITER
   if (bundle) bundle_info = bundle->close();
 #endif
+  t_io += since(c0);
 
   const double wall_s = since(wall0);
   const double sim_s = static_cast<double>(t_us) * 1e-6;
@@ -232,7 +272,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   j["wall_time_s"] = wall_s;
   j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   j["time_breakdown_s"] = {{"physics", t_physics}, {"sensors", t_sensors}, {"controller", t_controller},
-                           {"render", t_render}, {"io", t_io}};
+                           {"render", t_render}, {"io", t_io}, {"recording_thread", recording.busy_s()}};
   files.write_summary(j);
   return j;
 }

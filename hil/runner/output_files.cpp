@@ -10,17 +10,26 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "netrec/lcmlog/write_behind.h"
+
 namespace netrec::runner {
 namespace {
 const char* kVehicleFile[3] = {"gnss_fw", "gnss_mr1", "gnss_mr2"};
 }
 
-AppendFile::AppendFile(const std::string& path, bool group_commit) : path_(path), group_commit_(group_commit) {
+AppendFile::AppendFile(const std::string& path, bool group_commit, lcmlog::WriteBehind* write_behind)
+    : path_(path), group_commit_(group_commit), write_behind_(group_commit ? write_behind : nullptr) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
 }
 
-AppendFile::~AppendFile() { close(); }
+AppendFile::~AppendFile() {
+  try {
+    close();
+  } catch (...) {
+    // Destructors must not throw; a write error was the caller's to see from commit()/close().
+  }
+}
 
 void AppendFile::write(const void* data, size_t n) {
   const auto* p = static_cast<const uint8_t*>(data);
@@ -30,23 +39,27 @@ void AppendFile::write(const void* data, size_t n) {
 }
 
 void AppendFile::commit() {
-  size_t done = 0;
-  while (done < pending_.size()) {
-    const ssize_t r = ::write(fd_, pending_.data() + done, pending_.size() - done);
-    if (r < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
-      throw std::runtime_error(path_ + ": write failed: " + std::strerror(err));
-    }
-    done += static_cast<size_t>(r);
+  if (pending_.empty()) return;
+  if (write_behind_ != nullptr) {
+    std::vector<uint8_t> bytes;
+    bytes.reserve(pending_.capacity());
+    bytes.swap(pending_);
+    const uint64_t offset = committed_bytes_;
+    committed_bytes_ += bytes.size();
+    write_behind_->post_write(fd_, offset, std::move(bytes), path_ + ": write failed");
+    return;
   }
-  pending_.clear();
+  std::size_t done = 0;
+  const int err = lcmlog::write_all(fd_, pending_, done);
+  committed_bytes_ += done;
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
+  if (err != 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(err));
 }
 
 void AppendFile::close() {
   if (fd_ >= 0) {
     commit();
+    if (write_behind_ != nullptr) write_behind_->drain();  // the writes before the sync
     ::fdatasync(fd_);
     ::close(fd_);
     fd_ = -1;
@@ -61,12 +74,12 @@ std::string candump_line(int64_t t_us, const std::string& iface, const std::stri
 }
 
 OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface,
-                         bool group_commit)
+                         bool group_commit, lcmlog::WriteBehind* write_behind)
     : dir_(dir), iface_(can_iface), gnss_ext_(gnss_format == "rtklib" ? ".pos" : ".ubx"),
-      can_((std::filesystem::path(dir) / "can.log").string(), group_commit) {
+      can_((std::filesystem::path(dir) / "can.log").string(), group_commit, write_behind) {
   for (int v = 0; v < 3; ++v) {
     gnss_[static_cast<size_t>(v)] =
-        std::make_unique<AppendFile>((std::filesystem::path(dir) / (std::string(kVehicleFile[v]) + gnss_ext_)).string(), group_commit);
+        std::make_unique<AppendFile>((std::filesystem::path(dir) / (std::string(kVehicleFile[v]) + gnss_ext_)).string(), group_commit, write_behind);
   }
 }
 

@@ -14,8 +14,13 @@
 //   One write(2) per ~300 events instead of one per event: the per-event system call was 15-20 %
 //   of the whole lockstep loop (docs/PERFORMANCE.md, "HIL runner"). sync() and close() commit
 //   first.
+// - Write-behind (policy write_behind, with group commit): commit() hands the queued events to
+//   that thread (write_behind.h) instead of writing them, and they are acknowledged when its
+//   drain() returns; sync() and close() drain it before fdatasync(). A write error is thrown by
+//   the next commit(), sync() or close().
 // Event numbers are assigned 0, 1, 2 ... in append order (as lcm-logger does).
-// Not thread-safe: one writer per file, driven by one thread.
+// Not thread-safe: one writer per file, driven by one thread (write-behind: the writes run on
+// the WriteBehind's thread, everything else on the caller's).
 #pragma once
 
 #include <cstdint>
@@ -25,11 +30,16 @@
 
 namespace netrec::lcmlog {
 
+class WriteBehind;
+
 struct LcmLogWriterPolicy {
   // 0 = fdatasync only on sync()/close(); N = also after every N events.
   uint64_t fsync_every_events = 0;
   // Queue events until commit() (see above); false: every append() is its own commit.
   bool group_commit = false;
+  // With group_commit: the thread that writes each commit (it must outlive the writer); null:
+  // commit() writes before it returns.
+  WriteBehind* write_behind = nullptr;
 };
 
 class LcmLogWriter {
@@ -56,7 +66,8 @@ class LcmLogWriter {
   int fd_ = -1;
   int64_t next_event_ = 0;
   uint64_t since_sync_ = 0;
-  std::vector<uint8_t> pending_;  // encoded events not yet written
+  std::uint64_t committed_bytes_ = 0;  // the file's length once every commit so far is written
+  std::vector<uint8_t> pending_;       // encoded events not yet written
 };
 
 }  // namespace netrec::lcmlog

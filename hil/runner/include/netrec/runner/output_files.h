@@ -3,7 +3,9 @@
 // Every write goes to the kernel at once (write(2) per record), so a killed run keeps all
 // records written before the kill — or, with group commit (lockstep runs, as the LCM log:
 // lcm_log_writer.h), every record of the ticks committed before it; summary.json is written to a
-// temporary file and renamed, so readers never see half a summary.
+// temporary file and renamed, so readers never see half a summary. Group commit may hand the
+// writes to a write-behind thread (netrec/lcmlog/write_behind.h): then a commit is acknowledged
+// when that thread's drain() returns.
 #pragma once
 
 #include <array>
@@ -13,12 +15,17 @@
 
 #include <nlohmann/json.hpp>
 
+namespace netrec::lcmlog {
+class WriteBehind;
+}
+
 namespace netrec::runner {
 
 class AppendFile {
  public:
-  // Creates/truncates; throws naming the path. group_commit: write() queues, commit() writes.
-  explicit AppendFile(const std::string& path, bool group_commit = false);
+  // Creates/truncates; throws naming the path. group_commit: write() queues, commit() writes
+  // (or, given write_behind, which must outlive the file, hands the queue to that thread).
+  explicit AppendFile(const std::string& path, bool group_commit = false, lcmlog::WriteBehind* write_behind = nullptr);
   ~AppendFile();
   AppendFile(const AppendFile&) = delete;
   AppendFile& operator=(const AppendFile&) = delete;
@@ -33,15 +40,18 @@ class AppendFile {
   int fd_ = -1;
   uint64_t bytes_ = 0;
   bool group_commit_ = false;
+  lcmlog::WriteBehind* write_behind_ = nullptr;
+  uint64_t committed_bytes_ = 0;  // the file's length once every commit so far is written
   std::vector<uint8_t> pending_;
 };
 
 class OutputFiles {
  public:
   // gnss_format "ubx" -> .ubx files, "rtklib" -> .pos files.
-  // group_commit: records are written at commit() (every file, one write(2) each).
+  // group_commit: records are written at commit() (every file, one write(2) each), by
+  // write_behind's thread when given.
   OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface = "can0",
-              bool group_commit = false);
+              bool group_commit = false, lcmlog::WriteBehind* write_behind = nullptr);
   // One whole candump -l line (with its newline).
   void can_line(const std::string& line);
   void gnss_bytes(int vehicle, const std::vector<uint8_t>& bytes);
