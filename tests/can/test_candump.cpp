@@ -77,6 +77,15 @@ TEST(Candump, FormatsExactlyLikeCandump) {
   fd.data[1] = 0x01;
   f.frame = fd;
   EXPECT_EQ(format_candump_line(f), "(0000000000.000005) can1 07A##5AB01");
+  // More than 10 digits of seconds: printf's %010lld widens, so must the hand-written field.
+  f.t_us = 123456789012345678;
+  f.frame = make_frame(0x7FF, "00");
+  EXPECT_EQ(format_candump_line(f), "(123456789012.345678) can1 7FF#00");
+  // An error frame: the CAN_ERR_FLAG bit in the 8-digit id.
+  f.t_us = 1000000;
+  f.frame = make_frame(0x4, "0000000000000000");
+  f.frame.error = true;
+  EXPECT_EQ(format_candump_line(f), "(0000000001.000000) can1 20000004#0000000000000000");
   // Round trip of every kind.
   for (const char* line : {"(1543509533.000838) can0 10FDA300#FFFF07FFFFFFFFFF", "(0000000001.000000) can0 7FF#R",
                            "(0000000001.000000) can0 123##4", "(0000000001.000000) can0 20000080#0000000000000000"})

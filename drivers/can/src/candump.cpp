@@ -196,13 +196,31 @@ std::optional<TimedFrame> parse_candump_line(std::string_view line, std::string&
   return out;
 }
 
+namespace {
+// v in decimal, zero-padded to at least `width` digits (printf's "%0*llu").
+void append_zero_padded(std::string& s, uint64_t v, int width) {
+  char digits[24];
+  int n = 0;
+  do {
+    digits[n++] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  } while (v != 0);
+  for (int i = n; i < width; ++i) s += '0';
+  while (n > 0) s += digits[--n];
+}
+}  // namespace
+
 std::string format_candump_line(const TimedFrame& tf) {
   const Frame& f = tf.frame;
   const int64_t t = tf.t_us < 0 ? 0 : tf.t_us;
-  char head[64];
-  std::snprintf(head, sizeof head, "(%010lld.%06lld) ", static_cast<long long>(t / 1000000),
-                static_cast<long long>(t % 1000000));
-  std::string s = head;
+  std::string s;
+  s.reserve(40 + 2 * static_cast<std::size_t>(f.len));  // one allocation for the whole line
+  // "(%010lld.%06lld) " by hand: printf's parsing was most of the cost of a run's CAN log.
+  s += '(';
+  append_zero_padded(s, static_cast<uint64_t>(t / 1000000), 10);
+  s += '.';
+  append_zero_padded(s, static_cast<uint64_t>(t % 1000000), 6);
+  s += ") ";
   s += tf.iface.empty() ? "can0" : tf.iface;
   s += ' ';
   s += format_id(f);

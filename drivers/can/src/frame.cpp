@@ -27,14 +27,15 @@ std::string validate(const Frame& f) {
 }
 
 std::string format_id(const Frame& f) {
-  char buf[16];
-  if (f.error)
-    std::snprintf(buf, sizeof buf, "%08X", static_cast<unsigned>((f.id & kExtIdMask) | 0x20000000u));
-  else if (f.extended)
-    std::snprintf(buf, sizeof buf, "%08X", static_cast<unsigned>(f.id & kExtIdMask));
-  else
-    std::snprintf(buf, sizeof buf, "%03X", static_cast<unsigned>(f.id & kStdIdMask));
-  return buf;
+  // By hand, not snprintf: every CAN frame a run logs is formatted (~2500 per simulated second),
+  // and printf's parsing was most of it. Upper-case, zero-padded, as candump prints it.
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  const bool wide = f.error || f.extended;
+  const uint32_t v = f.error ? ((f.id & kExtIdMask) | 0x20000000u) : f.extended ? (f.id & kExtIdMask) : (f.id & kStdIdMask);
+  std::string s(wide ? 8 : 3, '0');
+  uint32_t x = v;
+  for (auto it = s.rbegin(); it != s.rend(); ++it, x >>= 4) *it = kHex[x & 0xF];
+  return s;
 }
 
 static int hexval(char c) {
