@@ -244,7 +244,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
 #ifdef NETREC_HAVE_BUNDLE_WRITER
   if (bundle) bundle_info = bundle->close();
 #endif
-  t_io += since(c0);
+  const double t_close = since(c0);  // the rest of the recording, and fdatasync of every file
 
   const double wall_s = since(wall0);
   const double sim_s = static_cast<double>(t_us) * 1e-6;
@@ -272,7 +272,9 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   j["wall_time_s"] = wall_s;
   j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
   j["time_breakdown_s"] = {{"physics", t_physics}, {"sensors", t_sensors}, {"controller", t_controller},
-                           {"render", t_render}, {"io", t_io}, {"recording_thread", recording.busy_s()}};
+                           {"render", t_render}, {"io", t_io}, {"close", t_close}};
+  // CPU time on the recording thread, beside the loop (not a share of its wall time).
+  j["recording_thread_cpu_s"] = recording.busy_s();
   files.write_summary(j);
   return j;
 }

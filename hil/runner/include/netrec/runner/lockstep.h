@@ -7,6 +7,8 @@
 //   world.step(P) -> sensor bytes -> pipeline -> input messages at their arrival times ->
 //   bus (lossy when faults.lcm_loss > 0) -> recorder + controller node -> tick(t) ->
 //   SETPOINT_* on the bus -> recorder + world.apply_setpoint (held until the next tick).
+// The tick's records are then written, and the bundle encoded, on a second thread behind the loop
+// (netrec/lcmlog/write_behind.h), in tick order: the files are those of an in-line run.
 // Outputs in out_dir: run.lcmlog (every message), can.log (candump -l, every CAN frame),
 // gnss_fw / gnss_mr1 / gnss_mr2 .ubx or .pos (receiver bytes), summary.json, snapshots/, and
 // (hil.sensors = "drivers") the flight-log bundle a real flight would leave: bundle/, bundle.toml.
@@ -22,7 +24,7 @@
 
 namespace netrec::runner {
 
-inline constexpr const char* kWallTimeFields[] = {"wall_time_s", "real_time_factor", "time_breakdown_s"};
+inline constexpr const char* kWallTimeFields[] = {"wall_time_s", "real_time_factor", "time_breakdown_s", "recording_thread_cpu_s"};
 
 struct RunOptions {
   std::string out_dir;
