@@ -4,6 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace netrec::sim::detail {
 
 using Eigen::Vector3d;
@@ -14,17 +18,20 @@ MassSpringNet::MassSpringNet(std::vector<Vector3d> x_m, std::vector<double> mass
   if (!tie_knots_.empty() && tie_knots_.size() != ties_.size()) throw std::invalid_argument("one knot per tie, or none");
   if (tie_arms_.count < 0 || tie_arms_.count > MaxwellArms::kMaxArms) throw std::invalid_argument("Maxwell arm count out of range");
   const std::size_t nt = ties_.size();
-  if (tie_arms_.count > 0) {
-    tie_arm_force_m_.assign(static_cast<std::size_t>(tie_arms_.count) * nt, 0.0);
-    tie_arm_ext_m_.assign(nt, 0.0);
-  }
-  for (auto* a : {&tie_len2_m2_, &tie_len_m_, &tie_e_m_, &tie_q_m_, &tie_s_npm_}) a->assign(nt, 0.0);
-  tie_d_m_.assign(nt, Vector3d::Zero());
-  tie_rest_m_.resize(nt);
-  tie_k_npm_.resize(nt);
+  tie_stride_ = nt + nt % 2;
+  tie_a_.assign(tie_stride_, 0);
+  tie_b_.assign(tie_stride_, 0);
+  tie_rest_m_.assign(tie_stride_, 1.0);
+  tie_k_npm_.assign(tie_stride_, 0.0);
   for (std::size_t i = 0; i < nt; ++i) {
+    tie_a_[i] = ties_[i].a;
+    tie_b_[i] = ties_[i].b;
     tie_rest_m_[i] = ties_[i].rest_m;
     tie_k_npm_[i] = ties_[i].k_npm;
+  }
+  if (tie_arms_.count > 0) {
+    tie_arm_force_m_.assign(static_cast<std::size_t>(tie_arms_.count) * tie_stride_, 0.0);
+    tie_arm_ext_m_.assign(tie_stride_, 0.0);
   }
   const std::size_t n = x_.size();
   v_.assign(n, Vector3d::Zero());
@@ -138,7 +145,7 @@ void MassSpringNet::prepare_arm_steps(double hs) {
 
 double MassSpringNet::advance_tie_arms(std::size_t i, double e) {
   // ArmState::advance, term for term (the same bits).
-  const std::size_t nt = ties_.size();
+  const std::size_t nt = tie_stride_;
   const double de = e - tie_arm_ext_m_[i];
   tie_arm_ext_m_[i] = e;
   double sum = 0.0;
@@ -171,50 +178,116 @@ void MassSpringNet::tie_forces_with_knots() {
 
 void MassSpringNet::tie_forces() {
   if (!tie_knots_.empty()) return tie_forces_with_knots();
-  // Passes over all ties, each but the first and last over contiguous arrays (packed SIMD through
-  // Eigen; sqrt and division are correctly rounded either way, so the bits are those of one scalar
-  // loop doing the same operations per tie): gather, length and extension, arms, tension, scatter.
-  using Eigen::ArrayXd;
-  using Map = Eigen::Map<ArrayXd>;
-  const auto nt = static_cast<Eigen::Index>(ties_.size());
-  for (std::size_t i = 0; i < ties_.size(); ++i) {
-    tie_d_m_[i] = x_[ties_[i].b] - x_[ties_[i].a];
-    tie_len2_m2_[i] = tie_d_m_[i].squaredNorm();
+  if (tie_arm_ext_m_.empty()) return tie_forces_fused<false>();
+  tie_forces_fused<true>();
+}
+
+namespace {
+
+#if defined(__SSE2__)
+// tie_forces_fused() takes two ties at a time, lane 0 the first, lane 1 the second, in SSE2 (the
+// x86-64 baseline). Each operation is the one a scalar loop over the ties does per tie, and
+// sqrt and division are correctly rounded per lane, so the bits are those of that loop (the build
+// has no FMA to contract a product into a sum).
+
+// std::max(a, b) per lane, as Eigen's pmax has it: maxpd returns its second operand unless the
+// first is greater.
+inline __m128d max_pd(__m128d a, __m128d b) { return _mm_max_pd(b, a); }
+
+// One tie's scatter, f_a += s d and f_b -= s d, component for component as Eigen's Vector3d
+// arithmetic does it; d as its (x, y) pair and z, s in both lanes (N/m).
+inline void scatter_tie(Vector3d& f_a_n, Vector3d& f_b_n, __m128d s_npm, __m128d d_xy_m, __m128d d_z_m) {
+  const __m128d fu_xy = _mm_mul_pd(s_npm, d_xy_m), fu_z = _mm_mul_sd(s_npm, d_z_m);
+  _mm_storeu_pd(f_a_n.data(), _mm_add_pd(_mm_loadu_pd(f_a_n.data()), fu_xy));
+  _mm_store_sd(f_a_n.data() + 2, _mm_add_sd(_mm_load_sd(f_a_n.data() + 2), fu_z));
+  _mm_storeu_pd(f_b_n.data(), _mm_sub_pd(_mm_loadu_pd(f_b_n.data()), fu_xy));
+  _mm_store_sd(f_b_n.data() + 2, _mm_sub_sd(_mm_load_sd(f_b_n.data() + 2), fu_z));
+}
+#endif
+
+}  // namespace
+
+template <bool kArms>
+void MassSpringNet::tie_forces_fused() {
+  // One pass over the ties, gather to scatter, with no scratch arrays: d = x_b - x_a, its length,
+  // the extension e, the arms (following max(e, 0)), T = max(0, k (e + q) + 0) (the scalar
+  // loop's knot term, 0 here) and f_a += (T / L) d, f_b -= (T / L) d in tie order, so every node
+  // sums its ties' forces in the order it always did.
+  const Vector3d* x = x_.data();
+  Vector3d* f = f_.data();
+  const std::uint32_t *node_a = tie_a_.data(), *node_b = tie_b_.data();
+  const double *rest_m = tie_rest_m_.data(), *k_npm = tie_k_npm_.data();
+  double *arm_force_m = tie_arm_force_m_.data(), *arm_ext_m = tie_arm_ext_m_.data();
+  const std::size_t stride = tie_stride_;
+  const int arm_count = kArms ? tie_step_.count : 0;
+  // Until the arms have started they start where they are (de = 0, as ext = e before de = e - ext).
+  const bool started = tie_arms_started_;
+  if (kArms) tie_arms_started_ = true;
+#if defined(__SSE2__)
+  __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
+  for (int a = 0; a < arm_count; ++a) {
+    decay[a] = _mm_set1_pd(tie_step_.decay[static_cast<std::size_t>(a)]);
+    gain[a] = _mm_set1_pd(tie_step_.gain[static_cast<std::size_t>(a)]);
   }
-  Map len2(tie_len2_m2_.data(), nt), len(tie_len_m_.data(), nt), e(tie_e_m_.data(), nt), q(tie_q_m_.data(), nt);
-  len = len2.sqrt();
-  e = len - Map(tie_rest_m_.data(), nt);
-  const bool arms = !tie_arm_ext_m_.empty();
-  Map s(tie_s_npm_.data(), nt);
-  if (arms) {
-    // The arms follow max(e, 0) (into len2's storage, done with); de goes into s's until the
-    // tension replaces it.
-    Map ep(tie_len2_m2_.data(), nt), ext(tie_arm_ext_m_.data(), nt);
-    ep = e.max(0.0);  // as std::max(e, 0.0): e = len - rest is never -0 (x - x is +0) nor NaN
-    if (!tie_arms_started_) ext = ep;
-    tie_arms_started_ = true;
-    s = ep - ext;
-    ext = ep;
-    q.setZero();
-    for (int a = 0; a < tie_step_.count; ++a) {
-      Map f(tie_arm_force_m_.data() + static_cast<Eigen::Index>(a) * nt, nt);
-      f = tie_step_.decay[static_cast<std::size_t>(a)] * f + tie_step_.gain[static_cast<std::size_t>(a)] * s;
-      q += f;
+  const __m128d zero = _mm_setzero_pd();
+  for (std::size_t i = 0; i < stride; i += 2) {
+    const Vector3d &a0 = x[node_a[i]], &b0 = x[node_b[i]], &a1 = x[node_a[i + 1]], &b1 = x[node_b[i + 1]];
+    const __m128d d0_xy = _mm_sub_pd(_mm_loadu_pd(b0.data()), _mm_loadu_pd(a0.data()));
+    const __m128d d0_z = _mm_sub_sd(_mm_load_sd(b0.data() + 2), _mm_load_sd(a0.data() + 2));
+    const __m128d d1_xy = _mm_sub_pd(_mm_loadu_pd(b1.data()), _mm_loadu_pd(a1.data()));
+    const __m128d d1_z = _mm_sub_sd(_mm_load_sd(b1.data() + 2), _mm_load_sd(a1.data() + 2));
+    const __m128d dx = _mm_unpacklo_pd(d0_xy, d1_xy), dy = _mm_unpackhi_pd(d0_xy, d1_xy), dz = _mm_unpacklo_pd(d0_z, d1_z);
+    // |d|^2 summed as Eigen's Vector3d::squaredNorm does it: (x^2 + y^2) + z^2.
+    const __m128d len2_m2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    const __m128d len_m = _mm_sqrt_pd(len2_m2), rest = _mm_loadu_pd(rest_m + i);
+    const __m128d e_m = _mm_sub_pd(len_m, rest);
+    __m128d stretch_m = e_m;  // e + q
+    if constexpr (kArms) {
+      const __m128d ep_m = max_pd(e_m, zero);  // e = len - rest is never -0 (x - x is +0)
+      const __m128d de_m = _mm_sub_pd(ep_m, started ? _mm_loadu_pd(arm_ext_m + i) : ep_m);
+      _mm_storeu_pd(arm_ext_m + i, ep_m);
+      __m128d q_m = zero;
+      for (int a = 0; a < arm_count; ++a) {
+        double* arm = arm_force_m + static_cast<std::size_t>(a) * stride + i;
+        const __m128d arm_m = _mm_add_pd(_mm_mul_pd(decay[a], _mm_loadu_pd(arm)), _mm_mul_pd(gain[a], de_m));
+        _mm_storeu_pd(arm, arm_m);
+        q_m = _mm_add_pd(q_m, arm_m);
+      }
+      stretch_m = _mm_add_pd(e_m, q_m);
     }
-    // T = max(0, k (e + q) + 0) as the scalar loop had it (its knot term, 0 here); per metre of d.
-    s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * (e + q) + 0.0).max(0.0) / len, 0.0);
-  } else {
-    s = (e > 0.0).select((Map(tie_k_npm_.data(), nt) * e + 0.0).max(0.0) / len, 0.0);
+    // Tension per metre of d; 0 unless e > 0. (A padding tie, node 0 to itself, divides 0 by 0
+    // here and is masked like any slack tie.)
+    const __m128d tension_n = max_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(k_npm + i), stretch_m), zero), zero);
+    const __m128d s_npm = _mm_and_pd(_mm_cmpgt_pd(e_m, zero), _mm_div_pd(tension_n, len_m));
+    // The scalar loop skipped a tie with e <= 0 and, without arms, one with len2 <= rest^2.
+    int taut = _mm_movemask_pd(_mm_cmpnle_pd(e_m, zero));
+    if constexpr (!kArms) taut &= _mm_movemask_pd(_mm_cmpnle_pd(len2_m2, _mm_mul_pd(rest, rest)));
+    if (taut & 1) scatter_tie(f[node_a[i]], f[node_b[i]], _mm_unpacklo_pd(s_npm, s_npm), d0_xy, d0_z);
+    if (taut & 2) scatter_tie(f[node_a[i + 1]], f[node_b[i + 1]], _mm_unpackhi_pd(s_npm, s_npm), d1_xy, d1_z);
   }
-  for (std::size_t i = 0; i < ties_.size(); ++i) {
-    // Slack: no force. Without arms the scalar loop's early-out on len2 <= rest^2 is kept exactly
-    // (len2 still holds it there: only the arms reuse its storage).
-    const double rest = tie_rest_m_[i];
-    if (tie_e_m_[i] <= 0 || (!arms && tie_len2_m2_[i] <= rest * rest)) continue;
-    const Vector3d fu = tie_s_npm_[i] * tie_d_m_[i];
-    f_[ties_[i].a] += fu;
-    f_[ties_[i].b] -= fu;
+#else
+  // The same operations one tie at a time.
+  for (std::size_t i = 0; i < stride; ++i) {
+    const Vector3d d = x[node_b[i]] - x[node_a[i]];
+    const double len2 = d.squaredNorm(), len = std::sqrt(len2), e = len - rest_m[i];
+    double stretch = e;
+    if constexpr (kArms) {
+      const double ep = std::max(e, 0.0), de = ep - (started ? arm_ext_m[i] : ep);
+      arm_ext_m[i] = ep;
+      double q = 0.0;
+      for (int a = 0; a < arm_count; ++a) {
+        double& arm = arm_force_m[static_cast<std::size_t>(a) * stride + i];
+        arm = tie_step_.decay[static_cast<std::size_t>(a)] * arm + tie_step_.gain[static_cast<std::size_t>(a)] * de;
+        q += arm;
+      }
+      stretch = e + q;
+    }
+    if (e <= 0 || (!kArms && len2 <= rest_m[i] * rest_m[i])) continue;
+    const Vector3d fu = (std::max(k_npm[i] * stretch + 0.0, 0.0) / len) * d;
+    f[node_a[i]] += fu;
+    f[node_b[i]] -= fu;
   }
+#endif
 }
 
 void MassSpringNet::element_forces(double t_in_step_s, double weight) {

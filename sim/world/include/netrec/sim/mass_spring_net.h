@@ -183,6 +183,8 @@ class MassSpringNet {
   // The elements' forces at the current positions (also advances the knots' and arms' state).
   void element_forces(double t_in_step_s, double weight);
   void tie_forces();
+  template <bool kArms>
+  void tie_forces_fused();
   void tie_forces_with_knots();
   // Moves tie i's arms to extension e_m (ArmState::advance on the structure of arrays below).
   double advance_tie_arms(std::size_t i, double e_m);
@@ -193,16 +195,17 @@ class MassSpringNet {
   std::vector<Tie> ties_;
   std::vector<Knot> tie_knots_;                // empty or one per tie
   MaxwellArms tie_arms_;
-  // The ties' arm states as structure of arrays, so that tie_forces() runs each pass over all ties
-  // in packed SIMD (80 % of a fine net's time is there): arm a of tie i at [a * ties + i], the
-  // extension each tie's arms last moved to, and whether they have started (all ties start at
-  // the first tie_forces(): each call moves every tie's arms).
+  // The ties as structure of arrays, padded to an even count so that tie_forces() takes them two
+  // at a time in one fused SSE2 pass (80 % of a fine net's time is there): their nodes, rest
+  // lengths and backbone stiffnesses (a padding tie joins node 0 to itself with rest 1 m, so it is
+  // always slack and never scatters), arm a of tie i at [a * tie_stride_ + i], the extension each
+  // tie's arms last moved to, and whether they have started (all ties start at the first
+  // tie_forces(): each call moves every tie's arms).
+  std::size_t tie_stride_ = 0;                 // ties_.size() rounded up to even
+  std::vector<std::uint32_t> tie_a_, tie_b_;
+  std::vector<double> tie_rest_m_, tie_k_npm_;
   std::vector<double> tie_arm_force_m_, tie_arm_ext_m_;
   bool tie_arms_started_ = false;
-  // tie_forces()' per-tie scratch: the vector a -> b, its squared length and length, the extension,
-  // the arm sum and the tension per metre of the vector.
-  std::vector<Eigen::Vector3d> tie_d_m_;
-  std::vector<double> tie_len2_m2_, tie_len_m_, tie_rest_m_, tie_k_npm_, tie_e_m_, tie_q_m_, tie_s_npm_;
   ArmStep tie_step_;                           // the laws at the sub-step prepared last
   std::vector<ArmStep> cord_steps_, hook_steps_;
   double arm_step_h_s_ = -1.0;
