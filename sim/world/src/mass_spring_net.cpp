@@ -291,8 +291,6 @@ void MassSpringNet::tie_forces_fused() {
 }
 
 void MassSpringNet::element_forces(double t_in_step_s, double weight) {
-  const std::size_t n = x_.size();
-  for (std::size_t i = 0; i < n; ++i) f_[i] = f_ext_[i];
   tie_forces();
   for (std::size_t i = 0; i < cords_.size(); ++i) {
     Cord& c = cords_[i];
@@ -332,10 +330,22 @@ void MassSpringNet::advance(double h_s, const Vector3d& g) {
     h.mean_force_n.setZero();
     h.mean_tension_n = 0.0;
   }
+  const Vector3d g_hs_mps = hs * g;
+  f_ = f_ext_;
   for (int s = 0; s < n; ++s) {
-    element_forces(s * hs, weight);  // then the kick, then the drift
-    for (std::size_t i = 0; i < nn; ++i) v_[i] += (w_[i] * hs) * f_[i] + hs * g;
-    for (std::size_t i = 0; i < nn; ++i) x_[i] += hs * v_[i];
+    element_forces(s * hs, weight);
+    // The kick, then the drift with the kicked velocity, node by node in one pass (each node's
+    // update reads only its own force and velocity, so this is the two loops' arithmetic); the
+    // node's force then starts over from the external force for the next sub-step.
+    // (Through local pointers: Eigen's packet stores may alias anything, members included.)
+    Vector3d *x = x_.data(), *v = v_.data(), *f = f_.data();
+    const Vector3d* f_ext = f_ext_.data();
+    const double* w = w_.data();
+    for (std::size_t i = 0; i < nn; ++i) {
+      v[i] += (w[i] * hs) * f[i] + g_hs_mps;
+      x[i] += hs * v[i];
+      f[i] = f_ext[i];
+    }
   }
 }
 

@@ -180,7 +180,8 @@ class MassSpringNet {
   const MaxwellArms& tie_arms() const { return tie_arms_; }
 
  private:
-  // The elements' forces at the current positions (also advances the knots' and arms' state).
+  // Adds the elements' forces at the current positions to f_, which holds the external forces
+  // on entry (also advances the knots' and arms' state).
   void element_forces(double t_in_step_s, double weight);
   void tie_forces();
   template <bool kArms>
