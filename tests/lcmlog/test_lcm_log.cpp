@@ -16,25 +16,11 @@
 #include "netrec/lcmlog/lcm_log_parser.h"
 #include "netrec/lcmlog/lcm_log_writer.h"
 
+#include "lcmlog_test_util.h"
+
 namespace fs = std::filesystem;
 using namespace netrec::lcmlog;
-
-namespace {
-fs::path temp_path(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("netrec_test_lcm_log_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-std::vector<uint8_t> slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-std::vector<uint8_t> payload(int i) {
-  std::vector<uint8_t> d(static_cast<size_t>(10 + i * 7));
-  for (size_t k = 0; k < d.size(); ++k) d[k] = static_cast<uint8_t>(k * 31 + static_cast<size_t>(i));
-  return d;
-}
-}  // namespace
+using namespace netrec::lcmlog::test_util;
 
 TEST(LcmLog, ReadsLcmProjectExampleLog) {
   const char* root = std::getenv("NETREC_TEST_DATA");

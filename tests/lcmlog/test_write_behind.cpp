@@ -20,24 +20,13 @@
 #include "netrec/lcmlog/lcm_log_writer.h"
 #include "netrec/lcmlog/write_behind.h"
 
+#include "lcmlog_test_util.h"
+
 namespace fs = std::filesystem;
 using namespace netrec::lcmlog;
+using namespace netrec::lcmlog::test_util;
 
 namespace {
-fs::path temp_path(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("netrec_test_write_behind_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-std::vector<uint8_t> slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-std::vector<uint8_t> payload(int i) {
-  std::vector<uint8_t> d(static_cast<size_t>(5 + (i * 13) % 97));
-  for (size_t k = 0; k < d.size(); ++k) d[k] = static_cast<uint8_t>(k * 7 + static_cast<size_t>(i));
-  return d;
-}
 // Ticks of a lockstep-like run: a varying number of events per tick, then a commit.
 void write_ticks(LcmLogWriter& w, int ticks) {
   int64_t t = 0;
