@@ -6,8 +6,9 @@
 // (docs/PERFORMANCE.md, "Write-behind"). The machine has a second core; the loop keeps the first.
 //
 // Contract:
-// - post() stages a job on the caller's thread; flush() hands every staged job to the thread as
-//   one unit (one lock and one wake-up per lockstep tick, not per file); drain() flushes too.
+// - One caller thread (the loop's) posts, flushes and drains. post() stages a job there without a
+//   lock; flush() hands every staged job to the thread as one unit (one lock and one wake-up per
+//   lockstep tick, not per file); drain() flushes too.
 // - Jobs run one at a time, in the order posted, on the one thread, so state that only jobs touch
 //   needs no lock, and a file written by jobs is byte-identical to one written in line.
 // - flush() blocks while max_queued units are waiting: the queue's memory is bounded, and a killed
