@@ -60,6 +60,7 @@ Criteria parse_criteria(TableReader r, bool* sets_abort) {
   };
   num("max_impact_relative_speed_mps", c.max_impact_relative_speed_mps);
   num("max_peak_tension_n", c.max_peak_tension_n);
+  num("max_arrest_peak_tension_n", c.max_arrest_peak_tension_n);
   num("min_vehicle_separation_m", c.min_vehicle_separation_m);
   num("max_miss_distance_m", c.max_miss_distance_m);
   if (sets_abort) *sets_abort = false;
@@ -135,6 +136,7 @@ Criteria Criteria::merged(const Criteria& o, bool over_sets_abort) const {
   if (o.caught_any) r.caught.reset();
   if (o.max_impact_relative_speed_mps) r.max_impact_relative_speed_mps = o.max_impact_relative_speed_mps;
   if (o.max_peak_tension_n) r.max_peak_tension_n = o.max_peak_tension_n;
+  if (o.max_arrest_peak_tension_n) r.max_arrest_peak_tension_n = o.max_arrest_peak_tension_n;
   if (o.min_vehicle_separation_m) r.min_vehicle_separation_m = o.min_vehicle_separation_m;
   if (o.max_miss_distance_m) r.max_miss_distance_m = o.max_miss_distance_m;
   if (over_sets_abort) r.expect_abort = o.expect_abort;

@@ -95,6 +95,12 @@ Verdict judge(const RunMetrics& m, const Criteria& c) {
     else if (*m.peak_tension_n > *c.max_peak_tension_n)
       f.push_back("peak_tension_n: " + fmt(*m.peak_tension_n) + " N > max " + fmt(*c.max_peak_tension_n) + " N");
   }
+  // The arrest exists only for a catch (no hook: no arrest_peak_tension_n).
+  if (c.max_arrest_peak_tension_n && m.caught.value_or(false)) {
+    if (!m.arrest_peak_tension_n) f.push_back("arrest_peak_tension_n: missing in summary.json");
+    else if (*m.arrest_peak_tension_n > *c.max_arrest_peak_tension_n)
+      f.push_back("arrest_peak_tension_n: " + fmt(*m.arrest_peak_tension_n) + " N > max " + fmt(*c.max_arrest_peak_tension_n) + " N");
+  }
   if (c.min_vehicle_separation_m) {
     if (!m.min_vehicle_separation_m) f.push_back("min_vehicle_separation_m: missing in summary.json");
     else if (*m.min_vehicle_separation_m < *c.min_vehicle_separation_m)

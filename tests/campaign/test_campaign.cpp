@@ -216,6 +216,23 @@ TEST(Criteria, JudgesEachCriterion) {
   EXPECT_EQ(fails({{"peak_tension_n", {{"mr1", 151.0}, {"mr2", 3.0}}}}).size(), 1u);
   EXPECT_EQ(fails({{"min_vehicle_separation_m", 1.0}}).size(), 1u);
   EXPECT_NE(fails({{"min_vehicle_separation_m", nullptr}})[0].find("missing"), std::string::npos);
+  {
+    // The arrest's peak: judged for a catch (max over the wires), missing is a failure, and a run
+    // without a catch has no arrest to judge.
+    Criteria ca = c;
+    ca.max_arrest_peak_tension_n = 100.0;
+    nlohmann::json x = s;
+    x["arrest_peak_tension_n"] = {60.0, 95.0};
+    EXPECT_TRUE(judge(extract_metrics(x), ca).pass);
+    x["arrest_peak_tension_n"] = {101.5, 95.0};
+    const auto f = judge(extract_metrics(x), ca).failures;
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_EQ(f[0], "arrest_peak_tension_n: 101.5 N > max 100 N");
+    x.erase("arrest_peak_tension_n");
+    EXPECT_NE(judge(extract_metrics(x), ca).failures.at(0).find("arrest_peak_tension_n: missing"), std::string::npos);
+    x["caught"] = false;
+    for (const auto& why : judge(extract_metrics(x), ca).failures) EXPECT_EQ(why.find("arrest"), std::string::npos) << why;
+  }
   nlohmann::json aborted = s;
   aborted["supervisor_states"] = {{0.0, "STANDBY", ""}, {3.0, "ABORT", "tension stale (wire 1)"}};
   aborted["caught"] = false;

@@ -40,7 +40,11 @@ struct Criteria {
   std::optional<bool> caught;                  // expected `caught`
   bool caught_any = false;                     // `caught = "any"` given (clears an inherited value)
   std::optional<double> max_impact_relative_speed_mps;
-  std::optional<double> max_peak_tension_n;    // over both wires
+  std::optional<double> max_peak_tension_n;    // over both wires, the whole run
+  // Over both wires, the arrest alone (the net's first snap, summary.json arrest_peak_tension_n):
+  // the load that converges with the net's resolution (docs/SIMULATOR.md "Convergence" (h));
+  // judged only for a catch.
+  std::optional<double> max_arrest_peak_tension_n;
   std::optional<double> min_vehicle_separation_m;
   std::optional<double> max_miss_distance_m;  // only judged when caught = true is expected
   bool expect_abort = false;                   // true: an ABORT must occur; false: none may
