@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "netrec/config/toml_reader.h"
 #include "netrec/control/controller_config_toml.h"
 #include "netrec/scenario/effective_config.h"
 #include "netrec/scenario/hil_keys.h"
@@ -120,6 +121,20 @@ TEST_F(ScenarioLayer, EffectiveTomlReadsBackAsItself) {
   EXPECT_EQ(again.root["controller"]["profile"]["duration_s"].value_or(0.0), 10.0);
   EXPECT_EQ(again.root["wind"]["steady_ned_mps"][1].value_or(0.0), 3.0);
   EXPECT_EQ(text.find("base"), std::string::npos) << text;
+}
+
+// A string value that starts with a newline (or holds one) must read back as itself: written as
+// a multi-line string, TOML would trim the newline after the opening quotes (fuzz_scenario_override
+// found `controller="\net_area"` read back as "et_area").
+TEST(ScenarioLayerNoFile, StringsWithNewlinesReadBackAsThemselves) {
+  for (const std::string value : {"\nfirst line dropped?", "two\nlines", "\n", "tab\tand\r\nend\n"}) {
+    toml::table root;
+    root.insert("note", value);
+    const std::string once = to_toml(root);
+    const toml::table again = netrec::config::parse_toml(once, "again.toml");
+    EXPECT_EQ(again["note"].value_or(std::string("<missing>")), value) << once;
+    EXPECT_EQ(to_toml(again), once);
+  }
 }
 
 TEST(ScenarioLayerNoFile, EmptyPathIsDefaultsPlusSets) {

@@ -100,8 +100,13 @@ void merge_into(toml::table& base, toml::table&& over) {
 }
 
 std::string to_toml(const toml::table& t) {
+  // Basic one-line strings only, every control character escaped. toml++ writes a string holding a
+  // newline as a multi-line literal '''...''', and TOML trims a newline right after the opening
+  // quotes, so "\nx" read back as "x" (found by fuzz_scenario_override); without multi-line
+  // strings it writes a one-line literal '...' with the raw newline in it, which is not TOML.
+  constexpr auto kNoRawStrings = toml::format_flags::allow_multi_line_strings | toml::format_flags::allow_literal_strings;
   std::ostringstream os;
-  os << t;
+  os << toml::toml_formatter(t, toml::toml_formatter::default_flags & ~kNoRawStrings);
   return os.str() + "\n";
 }
 
