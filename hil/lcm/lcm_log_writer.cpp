@@ -59,24 +59,8 @@ int64_t LcmLogWriter::append(const std::string& channel, std::span<const uint8_t
 }
 
 void LcmLogWriter::commit() {
-  if (pending_.empty()) return;
-  if (policy_.write_behind != nullptr) {
-    // The queue goes to the thread whole; the next tick's events start a new one.
-    std::vector<uint8_t> bytes;
-    bytes.reserve(pending_.capacity());
-    bytes.swap(pending_);
-    const std::uint64_t offset = committed_bytes_;
-    committed_bytes_ += bytes.size();
-    policy_.write_behind->post_write(fd_, offset, std::move(bytes), path_ + ": write failed (events up to " + std::to_string(next_event_) + ")");
-    return;
-  }
-  std::size_t done = 0;
-  const int err = write_all(fd_, pending_, done);
-  committed_bytes_ += done;
-  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
-  if (err != 0) {
-    throw std::runtime_error(path_ + ": write failed (events up to " + std::to_string(next_event_) + "): " + std::strerror(err));
-  }
+  commit_queue(fd_, pending_, committed_bytes_, policy_.write_behind,
+               [this] { return path_ + ": write failed (events up to " + std::to_string(next_event_) + ")"; });
 }
 
 void LcmLogWriter::sync() {

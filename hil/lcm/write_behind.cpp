@@ -30,6 +30,26 @@ int write_all(int fd, std::span<const uint8_t> bytes, std::size_t& written) {
   return 0;
 }
 
+void commit_queue(int fd, std::vector<uint8_t>& queue, std::uint64_t& committed_bytes, WriteBehind* behind,
+                  const std::function<std::string()>& failure) {
+  if (queue.empty()) return;
+  if (behind != nullptr) {
+    // The queue goes to the thread whole; the next tick's records start a new one, as large.
+    std::vector<uint8_t> bytes;
+    bytes.reserve(queue.capacity());
+    bytes.swap(queue);
+    const std::uint64_t offset = committed_bytes;
+    committed_bytes += bytes.size();
+    behind->post_write(fd, offset, std::move(bytes), failure());
+    return;
+  }
+  std::size_t done = 0;
+  const int err = write_all(fd, queue, done);
+  committed_bytes += done;
+  queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
+  if (err != 0) throw std::runtime_error(failure() + ": " + std::strerror(err));
+}
+
 WriteBehind::WriteBehind(std::size_t max_queued_units) : max_queued_(max_queued_units < 1 ? 1 : max_queued_units), thread_([this] { run(); }) {}
 
 WriteBehind::~WriteBehind() {

@@ -53,9 +53,9 @@ struct DrainOnExit {
 // The flight-log bundle's share of a tick, in the order the loop had it in line (the period's
 // sensor outputs, then its CAN frames, then the commit), on the recording thread: the bundle is
 // touched by nothing else until the run drains that thread.
-void post_bundle_tick(lcmlog::WriteBehind& recording, BundleWriter& bundle, const sim::SensorBatch& batch,
+void post_bundle_tick(lcmlog::WriteBehind& recording, BundleWriter& bundle, sim::SensorBatch&& batch,
                       const sim::Truth& truth, std::vector<std::string>& can_lines) {
-  recording.post([&bundle, batch, truth, lines = std::move(can_lines)] {
+  recording.post([&bundle, batch = std::move(batch), truth, lines = std::move(can_lines)] {
     bundle.observe(batch, truth);
     for (const auto& line : lines) bundle.can_line(line);
     bundle.commit();
@@ -182,7 +182,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
 
     c0 = Clock::now();
     emitted.clear();
-    const sim::SensorBatch batch = world.take_sensor_output();
+    sim::SensorBatch batch = world.take_sensor_output();  // the bundle's job takes it at the tick's end
     pipeline->process(batch, truth, emitted);
     std::stable_sort(emitted.begin(), emitted.end(), [](const Emitted& a, const Emitted& b) { return a.t_us < b.t_us; });
     t_sensors += since(c0);
@@ -206,7 +206,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
     log_writer.commit();  // the tick's records go to the recording thread
     files.commit();
 #ifdef NETREC_HAVE_BUNDLE_WRITER
-    if (bundle) post_bundle_tick(recording, *bundle, batch, truth, bundle_can_lines);
+    if (bundle) post_bundle_tick(recording, *bundle, std::move(batch), truth, bundle_can_lines);
 #endif
     recording.flush();  // the tick's jobs, as one unit
     t_io += since(c0);

@@ -2,7 +2,6 @@
 
 #include <cerrno>
 #include <cstddef>
-#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
@@ -39,21 +38,7 @@ void AppendFile::write(const void* data, size_t n) {
 }
 
 void AppendFile::commit() {
-  if (pending_.empty()) return;
-  if (write_behind_ != nullptr) {
-    std::vector<uint8_t> bytes;
-    bytes.reserve(pending_.capacity());
-    bytes.swap(pending_);
-    const uint64_t offset = committed_bytes_;
-    committed_bytes_ += bytes.size();
-    write_behind_->post_write(fd_, offset, std::move(bytes), path_ + ": write failed");
-    return;
-  }
-  std::size_t done = 0;
-  const int err = lcmlog::write_all(fd_, pending_, done);
-  committed_bytes_ += done;
-  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(done));  // never twice
-  if (err != 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(err));
+  lcmlog::commit_queue(fd_, pending_, committed_bytes_, write_behind_, [this] { return path_ + ": write failed"; });
 }
 
 void AppendFile::close() {
@@ -64,13 +49,6 @@ void AppendFile::close() {
     ::close(fd_);
     fd_ = -1;
   }
-}
-
-std::string candump_line(int64_t t_us, const std::string& iface, const std::string& frame) {
-  char head[64];
-  const long long s = t_us / 1000000, us = t_us % 1000000;
-  std::snprintf(head, sizeof head, "(%010lld.%06lld) ", s, us);
-  return std::string(head) + iface + " " + frame + "\n";
 }
 
 OutputFiles::OutputFiles(const std::string& dir, const std::string& gnss_format, const std::string& can_iface,

@@ -16,7 +16,6 @@
 namespace fs = std::filesystem;
 using netrec::lcmlog::WriteBehind;
 using netrec::runner::AppendFile;
-using netrec::runner::candump_line;
 using netrec::runner::OutputFiles;
 
 namespace {
@@ -31,7 +30,7 @@ std::string slurp(const fs::path& p) {
 }
 // A tick of a run: some CAN frames and, every 10th tick, a receiver's bytes.
 void write_tick(OutputFiles& files, int tick) {
-  for (int i = 0; i < 1 + tick % 5; ++i) files.can_line(candump_line(tick * 10000 + i, "can0", "123#DEADBEEF"));
+  for (int i = 0; i < 1 + tick % 5; ++i) files.can_line("(" + std::to_string(tick * 10000 + i) + ") can0 123#DEADBEEF\n");
   if (tick % 10 == 0) files.gnss_bytes(tick % 3, std::vector<uint8_t>(static_cast<size_t>(20 + tick % 7), static_cast<uint8_t>(tick)));
   files.commit();
 }

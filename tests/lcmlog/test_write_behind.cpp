@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -119,7 +120,20 @@ TEST(WriteBehind, AnErrorStopsTheQueueAndReachesTheCallerOnce) {
   wb.post([&] { done.push_back("d"); });
   wb.drain();
   EXPECT_EQ(done, std::vector<std::string>{"a"});
-  EXPECT_GE(wb.busy_s(), 0.0);
+}
+
+// busy_s() is the jobs' CPU time on the thread: a job that burns 20 ms of its own CPU time shows.
+TEST(WriteBehind, BusyIsTheJobsCpuTime) {
+  WriteBehind wb;
+  EXPECT_EQ(wb.busy_s(), 0.0);
+  wb.post([] {
+    timespec t0{}, t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
+    do clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    while ((t.tv_sec - t0.tv_sec) * 1e9 + static_cast<double>(t.tv_nsec - t0.tv_nsec) < 20e6);
+  });
+  wb.drain();
+  EXPECT_GE(wb.busy_s(), 0.020);
 }
 
 TEST(WriteBehind, LcmLogWrittenBehindIsTheOneWrittenInLine) {

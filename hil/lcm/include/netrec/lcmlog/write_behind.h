@@ -3,7 +3,8 @@
 //
 // Why: in lockstep nothing waits for a record but the end of the run, yet writing them (write(2)
 // per file and tick, the bundle's DataFlash/candump/telemetry encoding) was ~15 % of the loop
-// (docs/PERFORMANCE.md, "Write-behind"). The machine has a second core; the loop keeps the first.
+// (docs/PERFORMANCE.md, "Both targets met at the default 11×7"). The machine has a second core;
+// the loop keeps the first.
 //
 // Contract:
 // - One caller thread (the loop's) posts, flushes and drains. post() stages a job there without a
@@ -38,6 +39,17 @@ namespace netrec::lcmlog {
 // Returns 0, or the errno of the failed write(2); `written` is how much reached the kernel.
 int write_all(int fd, std::span<const uint8_t> bytes, std::size_t& written);
 
+class WriteBehind;
+
+// The one commit of a group-committing writer (LcmLogWriter, runner::AppendFile): its queued
+// bytes go to `behind`'s thread whole (errors then come from its flush() / drain()), or, with no
+// thread, to fd now, keeping what did not reach the kernel queued (never written twice) and
+// throwing failure() + ": " + strerror. committed_bytes (the file's length once every commit is
+// written) advances by what was handed over or written. failure() is called only for an error or a
+// hand-over: a per-record commit builds no message.
+void commit_queue(int fd, std::vector<uint8_t>& queue, std::uint64_t& committed_bytes, WriteBehind* behind,
+                  const std::function<std::string()>& failure);
+
 class WriteBehind {
  public:
   explicit WriteBehind(std::size_t max_queued_units = 8);
@@ -46,8 +58,8 @@ class WriteBehind {
   WriteBehind& operator=(const WriteBehind&) = delete;
 
   void post(std::function<void()> job);
-  // The recorders' job: write `bytes` to fd, which has `offset_bytes` before them, throwing
-  // `failure` + ": " + strerror on an error; each time the file passes a multiple of
+  // The recorders' job (commit_queue): write `bytes` to fd, which has `offset_bytes` before them,
+  // throwing `failure` + ": " + strerror on an error; each time the file passes a multiple of
   // kWritebackChunkBytes the kernel is told to start writing that chunk to disk, so the
   // fdatasync() at close waits for the last chunk only, not the whole run.
   void post_write(int fd, std::uint64_t offset_bytes, std::vector<uint8_t> bytes, std::string failure);

@@ -71,8 +71,6 @@ class OutputFiles {
   uint64_t can_frames_ = 0;
 };
 
-// Formats a candump -l line: "(0000000012.345678) can0 123#DEADBEEF\n".
-std::string candump_line(int64_t t_us, const std::string& iface, const std::string& frame);
 // Writes JSON atomically (tmp + rename). Throws naming the path.
 void write_json_file(const std::string& path, const nlohmann::json& j);
 
