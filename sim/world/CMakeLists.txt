@@ -18,7 +18,8 @@ add_library(netrec_sim
   src/dryden.cpp
   src/aircraft_aero.cpp
   src/net_geometry.cpp
-  src/arrest_window.cpp)
+  src/arrest_window.cpp
+  src/airframe_outline.cpp)
 target_include_directories(netrec_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(netrec_sim PUBLIC netrec_sim_sensors netrec_config PRIVATE netrec_bullet Eigen3::Eigen tomlplusplus::tomlplusplus netrec_options)
 

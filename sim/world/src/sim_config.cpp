@@ -135,6 +135,7 @@ void read_hooks(TableReader r, HookConfig& c) {
   r.number("engage_distance_m", c.engage_distance_m, 0.001, 1.0);
   r.number("break_force_n", c.break_force_n, 0.0, 1e6);
   r.number("engage_window_s", c.engage_window_s, 0.0, 1e6);
+  r.number("snag_spacing_m", c.snag_spacing_m, 0.0, 10.0);
   r.finish();
 }
 

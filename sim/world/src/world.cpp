@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "netrec/sim/aircraft_aero.h"
+#include "netrec/sim/airframe_outline.h"
 
 namespace netrec::sim {
 
@@ -123,19 +124,18 @@ World::Impl::~Impl() {
 void World::Impl::build_aircraft() {
   const auto& ac = cfg.aircraft;
   // Flying-wing hull: nose, root trailing edge, swept wing tips (top and bottom surfaces).
-  const double half = 0.5 * ac.span_m, t = 0.5 * ac.thickness_m;
-  const double x_nose = 0.5 * ac.root_chord_m;
-  const double x_tip_le = x_nose - std::tan(ac.sweep_deg * kDeg) * half;
-  const double tip_chord = 0.45 * ac.root_chord_m;
+  const Planform pf = planform_of(ac);
+  const double t = 0.5 * ac.thickness_m;
   auto hull = std::make_unique<btConvexHullShape>();
+  auto add = [&](double x, double y, double z) {
+    hull->addPoint(btVector3(static_cast<btScalar>(x), static_cast<btScalar>(y), static_cast<btScalar>(z)), false);
+  };
   for (double z : {-t, t}) {
-    hull->addPoint(btVector3(static_cast<btScalar>(x_nose), 0, static_cast<btScalar>(z)), false);
-    hull->addPoint(btVector3(static_cast<btScalar>(x_nose - ac.root_chord_m), 0, static_cast<btScalar>(z)), false);
+    add(pf.x_nose_m, 0, z);
+    add(pf.x_root_te_m, 0, z);
     for (double s : {-1.0, 1.0}) {
-      hull->addPoint(btVector3(static_cast<btScalar>(x_tip_le), static_cast<btScalar>(s * half),
-                               static_cast<btScalar>(0.15 * z)), false);
-      hull->addPoint(btVector3(static_cast<btScalar>(x_tip_le - tip_chord), static_cast<btScalar>(s * half),
-                               static_cast<btScalar>(0.15 * z)), false);
+      add(pf.x_tip_le_m, s * pf.half_span_m, 0.15 * z);
+      add(pf.x_tip_te_m, s * pf.half_span_m, 0.15 * z);
     }
   }
   hull->recalcLocalAabb();
@@ -150,6 +150,8 @@ void World::Impl::build_aircraft() {
 
   shapes.push_back(std::move(hull));
   for (const auto& hp : cfg.hooks.points_body_m) hooks.push_back(Hook{Vector3d(hp[0], hp[1], hp[2])});
+  for (const auto& sp : snag_points_body_m(pf, cfg.hooks.snag_spacing_m, kHookStandoffM))
+    hooks.push_back(Hook{Vector3d(sp[0], sp[1], sp[2])});
 }
 
 Vector3d World::Impl::attach_point(int i) const {

@@ -142,6 +142,9 @@ struct HookConfig {
   double engage_distance_m = 0.05;            // hook within this of a net triangle -> engages
   double break_force_n = 0.0;                 // estimated anchor load that tears a hook out; 0 = never
   double engage_window_s = 1.0;               // hooks engage only this long after the first one
+  // Snag points along the trailing edge and the tips, at most this far apart (airframe_outline.h):
+  // where the net closing behind the aircraft catches on it. 0 = the hooks alone.
+  double snag_spacing_m = 0.30;
 };
 
 struct WindConfig {
