@@ -134,8 +134,8 @@ void draw_aircraft(const FixedWingView& a) {
   const Quat q = a.attitude;
   const double half = a.span_m / 2.0;
   const double cr = a.root_chord_m;
-  const double ct = 0.40 * cr;
-  const double nose_x = 0.45 * cr;
+  const double ct = a.tip_chord_m;
+  const double nose_x = a.nose_x_m;
   const double tip_le = nose_x - std::tan(a.sweep_deg * kPi / 180.0) * half;
   auto w = [&](double x, double y, double z) { return p + rotate(q, Vec3{x, y, z}); };
   // Outline at z = 0, going round: nose, right tip LE, right tip TE, tail notch, left ...

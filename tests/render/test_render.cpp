@@ -78,10 +78,10 @@ std::vector<Vec3> aircraft_points(const FixedWingView& a) {
   const double h = a.span_m / 2;
   std::vector<Vec3> pts;
   // Level, nose north (identity attitude) in these scenes: body = NED offsets.
-  // X8 defaults: nose 0.45 chord ahead of the CoG, 30 deg sweep, tip chord 0.4 root chord,
-  // winglets 0.18 m high, centre body +-0.09 chord thick.
-  const double nose = 0.45 * a.root_chord_m, tip_le = nose - std::tan(a.sweep_deg * M_PI / 180) * h;
-  const double tip_te = tip_le - 0.4 * a.root_chord_m;
+  // The view's planform (nose ahead of the CoG, 30 deg sweep, tip chord), winglets 0.18 m high,
+  // centre body +-0.09 chord thick.
+  const double nose = a.nose_x_m, tip_le = nose - std::tan(a.sweep_deg * M_PI / 180) * h;
+  const double tip_te = tip_le - a.tip_chord_m;
   for (Vec3 d : {Vec3{nose, 0, 0}, Vec3{tip_le, h, 0}, Vec3{tip_te, -h, 0}, Vec3{tip_te, h, -0.18},
                  Vec3{tip_le, -h, -0.18}, Vec3{nose - 0.6 * a.root_chord_m, 0, 0.08}}) {
     pts.push_back({a.position_ned_m.x + d.x, a.position_ned_m.y + d.y, a.position_ned_m.z + d.z});

@@ -2,7 +2,9 @@
 // "Convergence"): the peak wire tension raw and after the load cell's anti-alias path (the
 // ADC's conversion average over 1 / rate_sps, then the node firmware's FIR, fw::Decimator), the
 // impulse on the net, and the steady vertical tension per wire once the swing has settled
-// (two consecutive 2 s windows within 0.5 %), with whether it settled. Also the peak of the
+// (two consecutive 2 s windows within 0.5 %, and the hung load's mean vertical acceleration
+// between them below 0.5 % of g: the wires then carry its weight to 0.5 %, not a slow climb's
+// or sink's share of it), with whether it settled. Also the peak of the
 // ARREST alone (the first snap), raw and filtered, apart from the whole run's peak, which after
 // the arrest can be a later snap of the aircraft thrown about in the net (docs/SIMULATOR.md
 // "Convergence"); the window is production's, sim::ArrestWindow (netrec/sim/arrest_window.h),
@@ -39,6 +41,7 @@ struct CatchMetrics {
   // formation: 1 under multirotor 1, 0 under multirotor 2 (the lever rule of the steady split: a
   // chaotic catch can leave it off centre, and then the wires share its weight unequally).
   double aircraft_share_mr1 = 0.5;
+  double net_share_mr1 = 0.5;  // the same for the net's centre of mass (a lossy net can hang askew)
   bool settled = false;
   double settled_t_s = 0;
   double sim_s = 0;
@@ -48,7 +51,10 @@ class CatchMeter {
  public:
   explicit CatchMeter(const SimConfig& cfg)
       : lc_rate_sps_(cfg.sensors.load_cell.rate_sps),
-        course_rad_(cfg.aircraft.course_deg * kDegToRad) {}
+        course_rad_(cfg.aircraft.course_deg * kDegToRad),
+        aircraft_mass_kg_(cfg.aircraft.enabled ? cfg.aircraft.mass_kg : 0.0),
+        net_mass_kg_(cfg.net_mass_kg()),
+        gravity_mps2_(cfg.world.gravity_mps2) {}
 
   // After every World::step() (one physics step).
   void observe(const Truth& t) {
@@ -85,11 +91,13 @@ class CatchMeter {
     // Steady state: 2 s window means of the vertical force, after the impact.
     if (t.first_hook_t_s >= 0) {
       for (int i = 0; i < 2; ++i) win_sum_[i] += t.wires[i].force_ned_n[2];
+      win_vz_sum_ += load_vz_mps(t);
       ++win_n_;
       if (t.t_s - win_start_s_ >= kWindowS) {
         std::array<double, 2> mean{win_sum_[0] / win_n_, win_sum_[1] / win_n_};
+        const double mean_vz = win_vz_sum_ / win_n_;
         if (have_prev_ && !m_.settled) {
-          bool ok = true;
+          bool ok = std::abs(mean_vz - prev_vz_) / kWindowS <= kSettleTolerance * gravity_mps2_;
           for (int i = 0; i < 2; ++i) ok &= std::abs(mean[i] - prev_[i]) <= kSettleTolerance * std::abs(mean[i]);
           if (ok) {
             m_.settled = true;
@@ -97,10 +105,13 @@ class CatchMeter {
           }
         }
         for (int i = 0; i < 2; ++i) m_.steady_vertical_n[i] = mean[i];
-        m_.aircraft_share_mr1 = share_across(t);
+        m_.aircraft_share_mr1 = share_across(t, t.aircraft.position_ned_m);
+        m_.net_share_mr1 = share_across(t, t.net_centroid_ned_m);
         prev_ = mean;
+        prev_vz_ = mean_vz;
         have_prev_ = true;
         win_sum_ = {0, 0};
+        win_vz_sum_ = 0;
         win_n_ = 0;
         win_start_s_ = t.t_s;
       }
@@ -119,17 +130,23 @@ class CatchMeter {
  private:
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-  // The aircraft's horizontal position projected on the line from multirotor 2 to 1, as a fraction.
-  static double share_across(const Truth& t) {
+  // The vertical velocity of the hung load's centre of mass (aircraft + net).
+  double load_vz_mps(const Truth& t) const {
+    const double m = aircraft_mass_kg_ + net_mass_kg_;
+    return (aircraft_mass_kg_ * t.aircraft.velocity_ned_mps[2] + net_mass_kg_ * t.net_velocity_ned_mps[2]) / m;
+  }
+
+  // A horizontal position projected on the line from multirotor 2 to 1, as a fraction.
+  static double share_across(const Truth& t, const std::array<double, 3>& pa) {
     const auto& p1 = t.multirotors[0].position_ned_m;
     const auto& p2 = t.multirotors[1].position_ned_m;
-    const auto& pa = t.aircraft.position_ned_m;
     const double ux = p1[0] - p2[0], uy = p1[1] - p2[1], len2 = ux * ux + uy * uy;
     return len2 > 0 ? ((pa[0] - p2[0]) * ux + (pa[1] - p2[1]) * uy) / len2 : 0.5;
   }
 
   double lc_rate_sps_;
   double course_rad_;  // the runway's (the aircraft's planned course)
+  double aircraft_mass_kg_, net_mass_kg_, gravity_mps2_;
   sim::ArrestWindow arrest_;
   CatchMetrics m_;
   fw::Decimator fir_[2]{fw::Decimator(2), fw::Decimator(2)};  // the node default (node_config.h)
@@ -139,6 +156,7 @@ class CatchMeter {
   std::array<double, 2> win_sum_{0, 0}, prev_{0, 0};
   int win_n_ = 0;
   double win_start_s_ = 0;
+  double win_vz_sum_ = 0, prev_vz_ = 0;
   bool have_prev_ = false;
 };
 

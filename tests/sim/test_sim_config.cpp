@@ -64,6 +64,7 @@ enabled = false
 [hooks]
 points_body_m = [[0.4, 0, 0], [0.2, 0.3, 0]]
 break_force_n = 150
+snag_spacing_m = 0.15
 [wind]
 steady_ned_mps = [-5, 0, 0]
 turbulence_w20_mps = 7.5
@@ -96,6 +97,7 @@ rate_hz = 25
   ASSERT_EQ(c.hooks.points_body_m.size(), 2u);
   EXPECT_EQ(c.hooks.points_body_m[1][1], 0.3);
   EXPECT_EQ(c.hooks.break_force_n, 150);
+  EXPECT_EQ(c.hooks.snag_spacing_m, 0.15);
   EXPECT_EQ(c.wind.steady_ned_mps[0], -5);
   EXPECT_EQ(c.wind.turbulence_w20_mps, 7.5);
   EXPECT_EQ(c.sensors.load_cell.rate_sps, 1000);

@@ -31,6 +31,7 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
               m.peak_tension_filtered_n[1], m.arrest_peak_tension_n[0], m.arrest_peak_tension_n[1],
               m.arrest_peak_tension_filtered_n[0], m.arrest_peak_tension_filtered_n[1], m.net_impulse_ns, m.model_impulse_ns,
               m.impact_dt_s, m.steady_vertical_n[0], m.steady_vertical_n[1], m.settled ? 1 : 0, m.settled_t_s);
+  std::printf("  rests across the formation (1 = under multirotor 1): aircraft %.3f, net %.3f\n", m.aircraft_share_mr1, m.net_share_mr1);
   return m;
 }
 
@@ -56,30 +57,36 @@ void expect_same_arrest(const test::CatchMetrics& a, const test::CatchMetrics& b
   }
 }
 
+// The statics of the hung net: the wires carry the whole weight, and share the aircraft's by the
+// lever rule of where it came to rest across the formation (a catch can leave it off centre: the
+// sanitizer build's bits, a different chaotic history, left it 0.15 m toward multirotor 2 at 11x7,
+// 17.19 / 18.90 N). Centred, both are the paper's 18.03 N (+ the cord).
+void expect_hangs_by_the_lever_rule(const test::CatchMetrics& m) {
+  const SimConfig cfg;
+  const double g = cfg.world.gravity_mps2;
+  const double cord_n = cfg.wires.material.linear_density_kgpm * cfg.wires.length_m * g;
+  const double steady = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * g + cord_n;
+  EXPECT_NEAR(m.steady_vertical_n[0] + m.steady_vertical_n[1], 2 * steady, 0.02 * steady);
+  const double share[2] = {m.aircraft_share_mr1, 1.0 - m.aircraft_share_mr1};
+  const double net_share[2] = {m.net_share_mr1, 1.0 - m.net_share_mr1};
+  for (int i = 0; i < 2; ++i) {
+    const double lever = net_share[i] * cfg.net_mass_kg() * g + share[i] * cfg.aircraft.mass_kg * g + cord_n;
+    EXPECT_NEAR(m.steady_vertical_n[i], lever, 0.03 * steady)
+        << "wire " << i << ", aircraft share " << share[i] << ", net share " << net_share[i];
+  }
+}
+
 }  // namespace
 
 TEST(SimConvergence, PaperCatchConvergesInNetResolutionAndStep) {
   const test::CatchMetrics base = fly(11, 7, 1000.0);
   const test::CatchMetrics fine = fly(21, 13, 1000.0);
   const test::CatchMetrics fast = fly(11, 7, 2000.0);
-  SimConfig cfg;
-  const double g = cfg.world.gravity_mps2;
-  const double cord_n = cfg.wires.material.linear_density_kgpm * cfg.wires.length_m * g;
-  const double steady = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * g + cord_n;
   for (const auto* m : {&base, &fine, &fast}) {
     ASSERT_TRUE(m->finite);
     ASSERT_TRUE(m->caught);
     EXPECT_TRUE(m->settled);
-    // The statics of the hung net: the wires carry the whole weight, and share the aircraft's by
-    // the lever rule of where it came to rest across the formation (a catch can leave it off
-    // centre: the sanitizer build's bits, a different chaotic history, left it 0.15 m toward
-    // multirotor 2 at 11x7, 17.19 / 18.90 N). Centred, both are the paper's 18.03 N (+ the cord).
-    EXPECT_NEAR(m->steady_vertical_n[0] + m->steady_vertical_n[1], 2 * steady, 0.02 * steady);
-    const double share[2] = {m->aircraft_share_mr1, 1.0 - m->aircraft_share_mr1};
-    for (int i = 0; i < 2; ++i) {
-      const double lever = 0.5 * cfg.net_mass_kg() * g + share[i] * cfg.aircraft.mass_kg * g + cord_n;
-      EXPECT_NEAR(m->steady_vertical_n[i], lever, 0.03 * steady) << "wire " << i << ", aircraft share " << share[i];
-    }
+    expect_hangs_by_the_lever_rule(*m);
   }
   expect_close(base, fine, "twice as fine a net");
   expect_close(base, fast, "2 kHz");
@@ -101,15 +108,13 @@ TEST(SimConvergence, ArrestPeakConvergesInTheStepFrom21x13) {
 TEST(SimConvergence, PaperCatchWithKnotHysteresisStaysSound) {
   // The knotted twine's hysteresis on (docs/SIMULATOR.md, "Material model"): the catch still
   // holds, settles, and hangs at the same steady tension; the impulse on the net is the default's
-  // within 5 %. (Its peak is no closer to converging: "Convergence" (a).)
+  // within 5 %. (Its peak is no closer to converging: "Convergence" (a).) The lossy net can leave
+  // the aircraft resting off centre, so the split is checked by the lever rule.
   const test::CatchMetrics base = fly(11, 7, 1000.0);
   const test::CatchMetrics lossy = fly(11, 7, 1000.0, 0.5);
-  SimConfig cfg;
-  const double steady = 0.5 * (cfg.net_mass_kg() + cfg.aircraft.mass_kg) * cfg.world.gravity_mps2 +
-                        cfg.wires.material.linear_density_kgpm * cfg.wires.length_m * cfg.world.gravity_mps2;
   ASSERT_TRUE(lossy.finite);
   ASSERT_TRUE(lossy.caught);
   EXPECT_TRUE(lossy.settled);
-  for (int i = 0; i < 2; ++i) EXPECT_NEAR(lossy.steady_vertical_n[i], steady, 0.03 * steady) << "wire " << i;
+  expect_hangs_by_the_lever_rule(lossy);
   EXPECT_NEAR(lossy.net_impulse_ns, base.net_impulse_ns, 0.05 * base.net_impulse_ns);
 }

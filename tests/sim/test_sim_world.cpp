@@ -327,6 +327,65 @@ TEST(SimWorld, WaveOffClimbsOverTheNet) {
   EXPECT_NEAR(climbed, 15.0, 1.0);
 }
 
+// When the catch's peak wire tension comes, from the first hook, and how close the captured
+// aircraft climbs to the multirotors afterwards (the kite climb of docs/SIMULATOR.md
+// "Convergence" (b)).
+struct AfterArrest {
+  double peak_after_hook_s = -1;
+  double peak_tension_n = 0;
+  double min_depth_m = 1e9;  // the aircraft below the multirotors, least from 0.6 s to 3 s
+};
+
+AfterArrest fly_after_arrest(const SimConfig& cfg) {
+  World w(cfg, 1);
+  test::TestFormationController ctl(cfg, 1.0, 6.0);
+  AfterArrest r;
+  double t_peak = -1;
+  int k = 0;
+  while (w.time_s() < 20.0 - 1e-9) {
+    if (k++ % kControlDivider == 0) ctl.update(w);
+    w.step();
+    const Truth& t = w.truth();
+    for (const auto& wire : t.wires)
+      if (wire.tension_n > r.peak_tension_n) r.peak_tension_n = wire.tension_n, t_peak = t.t_s;
+    const double since_hook = t.first_hook_t_s >= 0 ? t.t_s - t.first_hook_t_s : -1;
+    if (since_hook >= 0.6 && since_hook <= 3.0) {
+      const double mr_z = 0.5 * (t.multirotors[0].position_ned_m[2] + t.multirotors[1].position_ned_m[2]);
+      r.min_depth_m = std::min(r.min_depth_m, t.aircraft.position_ned_m[2] - mr_z);
+    }
+  }
+  if (w.truth().first_hook_t_s >= 0) r.peak_after_hook_s = t_peak - w.truth().first_hook_t_s;
+  return r;
+}
+
+TEST(SimWorld, SnagsMakeTheArrestThePeak) {
+  // The paper's impact is perfectly inelastic: aircraft and net stick together (eq. 21-24). With
+  // the nose and leading-edge hooks alone the net holds the front only: after the arrest the
+  // aircraft climbs in the slack net, falls back through its slack and is caught by the nose ties
+  // alone; on the 21x13 net that second snap is the peak, ~1.7 s after the hook. With the trailing
+  // edge and tips snagging the net too (airframe_outline.h) the aircraft still climbs — the model
+  // has no lift loss for a netted wing — but net and aircraft fall together, and the peak is the
+  // arrest's first snap (~0.5 s). Docs/SIMULATOR.md "Convergence" (i) has the distributions.
+  SimConfig with_snags;
+  with_snags.net.nodes_across = 21;
+  with_snags.net.nodes_down = 13;
+  SimConfig hooks_only = with_snags;
+  hooks_only.hooks.snag_spacing_m = 0.0;
+  const AfterArrest held = fly_after_arrest(with_snags);
+  const AfterArrest free = fly_after_arrest(hooks_only);
+  std::printf("21x13, snags: peak %.1f N at +%.2f s, climbs to %.2f m below; hooks only: %.1f N at +%.2f s, %.2f m\n",
+              held.peak_tension_n, held.peak_after_hook_s, held.min_depth_m, free.peak_tension_n,
+              free.peak_after_hook_s, free.min_depth_m);
+  ASSERT_GE(held.peak_after_hook_s, 0.0);
+  ASSERT_GE(free.peak_after_hook_s, 0.0);
+  EXPECT_LT(held.peak_after_hook_s, 0.8);
+  EXPECT_GT(free.peak_after_hook_s, 1.2);  // the same measure tells the old model apart
+  EXPECT_LT(held.peak_tension_n, free.peak_tension_n);
+  // Both climb: what is left of the kite (docs/SIMULATOR.md "Known limits").
+  EXPECT_LT(held.min_depth_m, 1.5);
+  EXPECT_LT(free.min_depth_m, 1.5);
+}
+
 TEST(SimWorld, WeakHooksTearFree) {
   // Hook strength: weak hooks (20 N) tear out under the catch's ~100 N loads, strong ones hold.
   for (double strength : {20.0, 300.0}) {

@@ -1,6 +1,7 @@
 #include "netrec/sim/scene_export.h"
 
 #include "netrec/render/scene.h"
+#include "netrec/sim/airframe_outline.h"
 
 namespace netrec::sim {
 namespace {
@@ -30,6 +31,9 @@ void fill_scene(const World& world, render::Scene& scene) {
   scene.aircraft.span_m = cfg.aircraft.span_m;
   scene.aircraft.root_chord_m = cfg.aircraft.root_chord_m;
   scene.aircraft.sweep_deg = cfg.aircraft.sweep_deg;
+  const Planform pf = planform_of(cfg.aircraft);
+  scene.aircraft.nose_x_m = pf.x_nose_m;
+  scene.aircraft.tip_chord_m = pf.x_tip_le_m - pf.x_tip_te_m;
   scene.aircraft.visible = cfg.aircraft.enabled;
   const auto& s1 = cfg.multirotor.start_ned_m_1;
   const auto& s2 = cfg.multirotor.start_ned_m_2;

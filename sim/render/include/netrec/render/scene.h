@@ -45,6 +45,10 @@ struct FixedWingView {
   double span_m = 2.12;
   double root_chord_m = 0.70;  // nose to trailing edge at the centre line
   double sweep_deg = 30.0;     // leading-edge sweep
+  // The simulator's planform (sim::planform_of, sim/world/include/netrec/sim/airframe_outline.h),
+  // so the picture is the hull the net catches: nose ahead of the CoM, and the tip chord.
+  double nose_x_m = 0.35;
+  double tip_chord_m = 0.315;
   bool visible = true;
 };
 
