@@ -4,8 +4,9 @@
 // vertical tension per wire is within 3 % of 1/2 (m_net + m_f) g + the cord's weight once the
 // swing has settled (run until it does); the arrest's peak (the first snap) agrees within 5 %
 // between 1 and 2 kHz on the 21x13 net, the coarsest on which it is well posed (Convergence (e)).
-// The whole run's peak is recorded, not asserted: it is chaotic (a 1 nm offset of the approach
-// moves it by up to 18 %), so no resolution or step makes one run agree with another.
+// The whole run's peak is recorded, not asserted: one catch's is chaotic (a 1 nm offset of the
+// approach moved it by up to 18 %, Convergence (e)); its distribution over seeds is what converges
+// (Convergence (i), hil/campaigns/peak-distribution*.toml).
 // Generous bounds by design: the figures are in docs/PERFORMANCE.md (netrec-sim-bench --convergence).
 #include <gtest/gtest.h>
 
@@ -37,10 +38,10 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
 
 void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
   EXPECT_NEAR(b.net_impulse_ns, a.net_impulse_ns, 0.05 * a.net_impulse_ns) << what << " impulse";
-  // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e)): the whole run's peak. After the arrest
-  // the aircraft kites in the slack net on its own lift and falls into it; that sequence turns a
-  // 1 nm change of the approach into tens of newtons, so two runs of one resolution and step do
-  // not agree to 5 % either. Recorded.
+  // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e), (i)): the whole run's peak of one catch.
+  // With the snag points it is mostly the arrest's, and its distribution over seeds converges
+  // from 21x13 up; one catch's stays chaotic (a later snap can top the arrest: 21x13 at 2 kHz,
+  // 244.0 N against the arrest's 225.1 N, wire 1). Recorded.
   for (int i = 0; i < 2; ++i)
     testing::Test::RecordProperty(std::string(what) + " peak ratio wire " + std::to_string(i),
                    std::to_string(b.peak_tension_filtered_n[i] / a.peak_tension_filtered_n[i]));
