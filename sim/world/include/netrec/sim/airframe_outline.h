@@ -8,7 +8,9 @@
 // behind the aircraft wraps the wing and catches on its trailing edge, the elevons and the tips
 // (a net has no contact with the hull here, so the net passing the outline is where it would
 // have wrapped it). Those snag points sit on the trailing edge and the tips, `standoff_m`
-// outside the outline like the hooks, at most `spacing_m` apart along the span.
+// outside the outline like the hooks, at most `spacing_m` apart along the span. With them the
+// aircraft still climbs after the arrest (a netted wing keeps its lift here), but net and
+// aircraft fall back together and the peak is the arrest's (Convergence (i)).
 #pragma once
 
 #include <vector>
