@@ -13,6 +13,8 @@
 //   netrec-sim-bench --convergence --nets 21x13 --perturb-m 0,1e-9,1e-6,1e-3
 //       # the same catch with the aircraft's start moved sideways by each offset: how much a
 //       # perturbation far below any resolution moves the peak (the arrest vs the later snaps)
+//   netrec-sim-bench --convergence --nets 11x7,21x13 --set hooks.snag_spacing_m=0
+//       # any simulator key of the scenario files (docs/SIMULATOR.md), here the hooks-only model
 //   netrec-sim-bench --paced 1 --duration 20    # real-time pacing: overruns, jitter
 // Figures are CPU time of this process (getrusage), so other load on the machine inflates them
 // less than wall time would; both are printed.
@@ -31,6 +33,7 @@
 #include "catch_fixture.h"
 #include "catch_metrics.h"
 #include "netrec/cli/cli.h"
+#include "netrec/scenario/cli_options.h"
 #include "netrec/sim/pacer.h"
 #include "netrec/sim/world.h"
 
@@ -50,8 +53,7 @@ struct Result {
   std::size_t sensor_bytes;
 };
 
-Result run(int nx, int ny, double rate_hz, double sim_s, bool rigid, double hysteresis_loss) {
-  netrec::sim::SimConfig cfg;
+Result run(netrec::sim::SimConfig cfg, int nx, int ny, double rate_hz, double sim_s, bool rigid, double hysteresis_loss) {
   if (hysteresis_loss >= 0) cfg.net.material.hysteresis_loss = hysteresis_loss;
   cfg.net.nodes_across = nx;
   cfg.net.nodes_down = ny;
@@ -75,9 +77,8 @@ Result run(int nx, int ny, double rate_hz, double sim_s, bool rigid, double hyst
 }
 
 // Convergence: each (net, rate) catch until the swing settles, with the metered figures.
-nlohmann::json run_convergence(int nx, int ny, double rate_hz, const std::string& trace_path, std::uint64_t seed,
-                               double hysteresis_loss, double perturb_m) {
-  netrec::sim::SimConfig cfg;
+nlohmann::json run_convergence(netrec::sim::SimConfig cfg, int nx, int ny, double rate_hz, const std::string& trace_path,
+                               std::uint64_t seed, double hysteresis_loss, double perturb_m) {
   cfg.aircraft.start_ned_m[1] += perturb_m;  // sideways, across the runway
   if (hysteresis_loss >= 0) cfg.net.material.hysteresis_loss = hysteresis_loss;
   cfg.net.nodes_across = nx;
@@ -122,8 +123,7 @@ nlohmann::json run_convergence(int nx, int ny, double rate_hz, const std::string
 }
 
 // Real-time mode: the same loop paced to the wall clock, one controller step (10 ms) per period.
-int run_paced(double speed, double sim_s, bool json) {
-  netrec::sim::SimConfig cfg;
+int run_paced(const netrec::sim::SimConfig& cfg, double speed, double sim_s, bool json) {
   netrec::sim::World w(cfg, 1);
   netrec::sim::test::TestFormationController ctl(cfg);
   netrec::sim::SteadyClock clock;
@@ -161,6 +161,20 @@ std::vector<std::pair<int, int>> parse_nets(const std::string& s) {
   return out;
 }
 
+
+// The bench flies the simulator alone: a --set outside its tables (a controller or scenario key)
+// would be ignored, so it is an error.
+void reject_non_sim_keys(const toml::table& root) {
+  static const char* const kSimTables[] = {"world", "multirotor", "net", "wires", "aircraft", "hooks", "wind", "sensors"};
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    if (std::find(std::begin(kSimTables), std::end(kSimTables), k) == std::end(kSimTables))
+      throw netrec::scenario::ConfigError("--set " + k + ".*: not a simulator key (the bench reads [world], [multirotor], "
+                                          "[net], [wires], [aircraft], [hooks], [wind], [sensors])");
+    (void)node;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -191,8 +205,20 @@ int main(int argc, char** argv) {
   double paced = 0;
   app.add_option("--paced", paced, "instead: run paced to the wall clock at this speed (1 = real time) and print "
                                    "the pacing statistics")->check(CLI::Range(0.01, 1000.0));
+  netrec::scenario::ConfigOptions co;  // --set / --print-config over the paper's defaults
+  netrec::scenario::add_options(app, co);
   NETREC_CLI_PARSE(app, argc, argv);
-  if (paced > 0) return run_paced(paced, sim_s, json);
+  netrec::sim::SimConfig base;
+  try {
+    const netrec::scenario::Effective eff = netrec::scenario::load("", co.sets);
+    reject_non_sim_keys(eff.root);
+    if (co.print_config) return netrec::scenario::print(eff);
+    base = eff.read(netrec::sim::parse_sim_config);
+  } catch (const netrec::scenario::ConfigError& e) {
+    std::fprintf(stderr, "netrec-sim-bench: %s\n", e.what());
+    return 2;
+  }
+  if (paced > 0) return run_paced(base, paced, sim_s, json);
   std::vector<std::pair<int, int>> net_list;
   try {
     net_list = parse_nets(nets);
@@ -211,7 +237,7 @@ int main(int argc, char** argv) {
           for (double dy : perturb) {
             std::fprintf(stderr, "running %dx%d at %.0f Hz, seed %llu, offset %g m, until settled ...\n", nx, ny, r,
                          static_cast<unsigned long long>(seed), dy);
-            const nlohmann::json c = run_convergence(nx, ny, r, trace, seed, hysteresis_loss, dy);
+            const nlohmann::json c = run_convergence(base, nx, ny, r, trace, seed, hysteresis_loss, dy);
             out.push_back(c);
             if (!json)
               std::printf("%-7s %6.0f %4llu %8.1e %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6.3f %9.3f %9.3f %8.3f %8.3f %5s@%.0fs %7.1fx\n",
@@ -230,7 +256,7 @@ int main(int argc, char** argv) {
   for (const auto& [nx, ny] : net_list)
     for (double rate_hz : rates) {
       std::fprintf(stderr, "running %dx%d at %.0f Hz ...\n", nx, ny, rate_hz);
-      const Result r = run(nx, ny, rate_hz, sim_s, rigid, hysteresis_loss);
+      const Result r = run(base, nx, ny, rate_hz, sim_s, rigid, hysteresis_loss);
       const double steps = r.sim_s * r.rate_hz;
       if (json) {
         out.push_back({{"net", std::to_string(nx) + "x" + std::to_string(ny)}, {"rate_hz", rate_hz},

@@ -2,7 +2,7 @@
 # the file / flag / value for a missing input file, a bad flag and a bad value; --print-config
 # gives the same effective configuration in every binary that reads a scenario.
 set(_cli_bins netrec-hil netrec-sim netrec-controller netrec-replay netrec-plan netrec-campaign netrec-bench
-    netrec-log netrec-sensor-node netrec-gnss)
+    netrec-log netrec-sensor-node netrec-gnss netrec-sim-bench)
 set(_cli_have)
 foreach(_b ${_cli_bins})
   if(TARGET ${_b})

@@ -164,6 +164,20 @@ TEST(PrintConfig, CampaignPrintsTheBaseOfItsRuns) {
   EXPECT_NE(bad.out.find("faults.lcm_loss"), std::string::npos) << bad.out;
 }
 
+// netrec-sim-bench flies the simulator alone: --set takes the simulator's keys through the same
+// layer and reader as a scenario file, and rejects a key the bench would ignore or a bad value.
+TEST(PrintConfig, SimBenchTakesSimulatorKeysOnly) {
+  const Result p = run("netrec-sim-bench", {"--set", "hooks.snag_spacing_m=0.5", "--print-config"}, false);
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_NE(p.out.find("snag_spacing_m = 0.5"), std::string::npos) << p.out;
+  const Result other = run("netrec-sim-bench", {"--set", "controller.rate_hz=50", "--print-config"});
+  EXPECT_EQ(other.code, 2) << other.out;
+  EXPECT_NE(other.out.find("controller"), std::string::npos) << other.out;
+  const Result bad = run("netrec-sim-bench", {"--set", "hooks.snag_spacing_m=-1", "--duration", "1"});
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("hooks.snag_spacing_m"), std::string::npos) << bad.out;
+}
+
 // netrec-bench: a sim: source's stimulus script through the same layer (base chain, --set).
 TEST(PrintConfig, BenchPrintsTheEffectiveStimulusScript) {
   const fs::path dir = fs::temp_directory_path() / ("netrec_cli_bench_" + std::to_string(::getpid()));
