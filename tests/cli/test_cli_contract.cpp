@@ -164,6 +164,7 @@ TEST(PrintConfig, CampaignPrintsTheBaseOfItsRuns) {
   EXPECT_NE(bad.out.find("faults.lcm_loss"), std::string::npos) << bad.out;
 }
 
+#ifdef NETREC_HAVE_SIM_BENCH
 // netrec-sim-bench flies the simulator alone: --set takes the simulator's keys through the same
 // layer and reader as a scenario file, and rejects a key the bench would ignore or a bad value.
 TEST(PrintConfig, SimBenchTakesSimulatorKeysOnly) {
@@ -177,6 +178,7 @@ TEST(PrintConfig, SimBenchTakesSimulatorKeysOnly) {
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("hooks.snag_spacing_m"), std::string::npos) << bad.out;
 }
+#endif  // NETREC_HAVE_SIM_BENCH
 
 // netrec-bench: a sim: source's stimulus script through the same layer (base chain, --set).
 TEST(PrintConfig, BenchPrintsTheEffectiveStimulusScript) {
