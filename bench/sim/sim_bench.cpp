@@ -165,13 +165,14 @@ std::vector<std::pair<int, int>> parse_nets(const std::string& s) {
 // The bench flies the simulator alone: a --set outside its tables (a controller or scenario key)
 // would be ignored, so it is an error.
 void reject_non_sim_keys(const toml::table& root) {
-  static const char* const kSimTables[] = {"world", "multirotor", "net", "wires", "aircraft", "hooks", "wind", "sensors"};
+  const auto& tables = netrec::sim::kSimConfigTables;
   for (const auto& [key, node] : root) {
-    const std::string k(key.str());
-    if (std::find(std::begin(kSimTables), std::end(kSimTables), k) == std::end(kSimTables))
-      throw netrec::scenario::ConfigError("--set " + k + ".*: not a simulator key (the bench reads [world], [multirotor], "
-                                          "[net], [wires], [aircraft], [hooks], [wind], [sensors])");
     (void)node;
+    const std::string k(key.str());
+    if (std::find(tables.begin(), tables.end(), k) != tables.end()) continue;
+    std::string known;
+    for (const char* t : tables) known += std::string(known.empty() ? "" : ", ") + "[" + t + "]";
+    throw netrec::scenario::ConfigError("--set " + k + ".*: not a simulator key (the bench reads " + known + ")");
   }
 }
 

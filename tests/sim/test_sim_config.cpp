@@ -121,6 +121,15 @@ TEST(SimConfig, UnknownKeyIsNamedWithFileAndLine) {
   EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
 }
 
+TEST(SimConfig, ReadsEveryTableItLists) {
+  // kSimConfigTables is what netrec-sim-bench accepts for --set: each must be a table the parser
+  // reads (an unknown key in it is an error, not ignored).
+  for (const char* t : kSimConfigTables) {
+    const std::string e = error_of(std::string("[") + t + "]\nno_such_key = 1\n");
+    EXPECT_NE(e.find(std::string(t) + ".no_such_key: unknown key"), std::string::npos) << t << ": " << e;
+  }
+}
+
 TEST(SimConfig, UnknownKeyInSensorSubtable) {
   const std::string e = error_of("[sensors.gnss]\nrate = 5\n");
   EXPECT_NE(e.find("sensors.gnss.rate"), std::string::npos) << e;

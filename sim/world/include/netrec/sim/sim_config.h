@@ -191,8 +191,12 @@ struct SimConfig {
 // what is wrong.
 using ConfigError = config::ConfigError;
 
-// Reads the [world] [multirotor] [net] [wires] [aircraft] [hooks] [wind] [sensors] tables of a
-// scenario (other top-level tables are ignored: they belong to hil/). Unknown keys inside these
+// The top-level tables parse_sim_config reads (a tool that flies the simulator alone, such as
+// netrec-sim-bench, rejects any other table of its --set instead of ignoring it).
+inline constexpr std::array<const char*, 8> kSimConfigTables{"world", "multirotor", "net", "wires",
+                                                             "aircraft", "hooks", "wind", "sensors"};
+
+// Reads the kSimConfigTables of a scenario (other top-level tables are ignored: they belong to hil/). Unknown keys inside these
 // tables, wrong types and out-of-range values throw ConfigError("net.nodes_across: ..."). Keys
 // absent keep the defaults above.
 SimConfig parse_sim_config(const toml::table& root);
