@@ -19,7 +19,7 @@ if(TARGET netrec_tension AND TARGET netrec_fw_host)
   target_compile_definitions(test_sim_unit PRIVATE NETREC_SIM_HAVE_TENSION=1)
 endif()
 
-set(_sim_world_libs netrec_sim Eigen3::Eigen)
+set(_sim_world_libs netrec_sim netrec_firmware Eigen3::Eigen)  # netrec_firmware: catch_metrics.h's load-cell filter
 if(TARGET netrec_sim_scene)
   list(APPEND _sim_world_libs netrec_sim_scene)
 endif()

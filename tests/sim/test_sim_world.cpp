@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "catch_fixture.h"
+#include "catch_metrics.h"
 #include "netrec/sim/world.h"
 
 #ifdef NETREC_SIM_HAVE_SCENE
@@ -336,25 +337,22 @@ struct AfterArrest {
   double min_depth_m = 1e9;  // the aircraft below the multirotors, least from 0.6 s to 3 s
 };
 
+// The fixture's metered catch (catch_metrics.h), watched step by step.
 AfterArrest fly_after_arrest(const SimConfig& cfg) {
-  World w(cfg, 1);
-  test::TestFormationController ctl(cfg, 1.0, 6.0);
   AfterArrest r;
-  double t_peak = -1;
-  int k = 0;
-  while (w.time_s() < 20.0 - 1e-9) {
-    if (k++ % kControlDivider == 0) ctl.update(w);
-    w.step();
+  double t_peak = -1, t_hook = -1;
+  test::fly_metered_catch(cfg, 1, 20.0, [&](const World& w) {
     const Truth& t = w.truth();
     for (const auto& wire : t.wires)
       if (wire.tension_n > r.peak_tension_n) r.peak_tension_n = wire.tension_n, t_peak = t.t_s;
-    const double since_hook = t.first_hook_t_s >= 0 ? t.t_s - t.first_hook_t_s : -1;
+    t_hook = t.first_hook_t_s;
+    const double since_hook = t_hook >= 0 ? t.t_s - t_hook : -1;
     if (since_hook >= 0.6 && since_hook <= 3.0) {
       const double mr_z = 0.5 * (t.multirotors[0].position_ned_m[2] + t.multirotors[1].position_ned_m[2]);
       r.min_depth_m = std::min(r.min_depth_m, t.aircraft.position_ned_m[2] - mr_z);
     }
-  }
-  if (w.truth().first_hook_t_s >= 0) r.peak_after_hook_s = t_peak - w.truth().first_hook_t_s;
+  });
+  if (t_hook >= 0) r.peak_after_hook_s = t_peak - t_hook;
   return r;
 }
 
