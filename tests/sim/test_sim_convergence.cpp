@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cstdio>
 #include <string>
 
@@ -114,6 +115,7 @@ TEST(SimConvergence, ArrestPeakConvergesInTheStepFrom21x13) {
   // the release build reads 222.0 N. The mean is what the step must not move.
   // (At 11x7 it is not converged in the resolution: Convergence (e), (i).)
   const double offsets_m[] = {0.0, 1e-9, 1e-6, 1e-3};
+  const double share = 1.0 / static_cast<double>(std::size(offsets_m));
   test::CatchMetrics slow_mean, fast_mean;
   for (double dy : offsets_m) {
     const test::CatchMetrics slow = fly(21, 13, 1000.0, 0.0, dy);
@@ -122,16 +124,16 @@ TEST(SimConvergence, ArrestPeakConvergesInTheStepFrom21x13) {
     EXPECT_GT(slow.arrest_end_s, 0.2) << dy;  // the arrest ended (the aircraft came to rest) well after the hook
     expect_close(slow, fast, "21x13, 2 kHz");
     for (int i = 0; i < 2; ++i) {
-      slow_mean.arrest_peak_tension_n[i] += slow.arrest_peak_tension_n[i] / 4;
-      slow_mean.arrest_peak_tension_filtered_n[i] += slow.arrest_peak_tension_filtered_n[i] / 4;
-      fast_mean.arrest_peak_tension_n[i] += fast.arrest_peak_tension_n[i] / 4;
-      fast_mean.arrest_peak_tension_filtered_n[i] += fast.arrest_peak_tension_filtered_n[i] / 4;
+      slow_mean.arrest_peak_tension_n[i] += share * slow.arrest_peak_tension_n[i];
+      slow_mean.arrest_peak_tension_filtered_n[i] += share * slow.arrest_peak_tension_filtered_n[i];
+      fast_mean.arrest_peak_tension_n[i] += share * fast.arrest_peak_tension_n[i];
+      fast_mean.arrest_peak_tension_filtered_n[i] += share * fast.arrest_peak_tension_filtered_n[i];
     }
   }
   std::printf("21x13 arrest, mean over the offsets: %.2f / %.2f N at 1 kHz, %.2f / %.2f N at 2 kHz\n",
               slow_mean.arrest_peak_tension_n[0], slow_mean.arrest_peak_tension_n[1], fast_mean.arrest_peak_tension_n[0],
               fast_mean.arrest_peak_tension_n[1]);
-  expect_same_arrest(slow_mean, fast_mean, "21x13, 1 vs 2 kHz, mean over 4 offsets");
+  expect_same_arrest(slow_mean, fast_mean, "21x13, 1 vs 2 kHz, mean over the offsets");
 }
 
 TEST(SimConvergence, PaperCatchWithKnotHysteresisStaysSound) {

@@ -20,6 +20,7 @@ Planform planform_of(const AircraftConfig& aircraft) {
 std::vector<Vec3> snag_points_body_m(const Planform& p, double spacing_m, double standoff_m) {
   std::vector<Vec3> points;
   if (!(spacing_m > 0.0)) return points;
+  // ceil, less a hair so that a span that divides exactly (1.06 / 0.53) is not bumped up by rounding.
   const int per_side = std::max(1, static_cast<int>(std::ceil(p.half_span_m / spacing_m - 1e-9)));
   points.push_back({p.x_root_te_m - standoff_m, 0.0, 0.0});
   for (int i = 1; i <= per_side; ++i) {
