@@ -118,6 +118,7 @@ nlohmann::json run_convergence(netrec::sim::SimConfig cfg, int nx, int ny, doubl
           {"arrest_peak_tension_filtered_n", {m.arrest_peak_tension_filtered_n[0], m.arrest_peak_tension_filtered_n[1]}},
           {"arrest_end_s", m.arrest_end_s},
           {"net_impulse_ns", m.net_impulse_ns}, {"model_impulse_ns", m.model_impulse_ns}, {"impact_dt_s", m.impact_dt_s},
+          {"taut_reach_m", m.taut_reach_m},
           {"steady_vertical_n", {m.steady_vertical_n[0], m.steady_vertical_n[1]}}, {"settled", m.settled},
           {"settled_t_s", m.settled_t_s}, {"sim_s", m.sim_s}, {"cpu_s", cpu}, {"rtf_cpu", m.sim_s / cpu}};
 }
@@ -230,8 +231,8 @@ int main(int argc, char** argv) {
   nlohmann::json out = nlohmann::json::array();
   if (convergence) {
     if (!json)
-      std::printf("%-7s %6s %4s %8s %17s %17s %17s %6s %9s %9s %17s %8s %8s\n", "net", "rate", "seed", "dy [m]", "peak raw [N]",
-                  "peak filt. [N]", "arrest raw [N]", "end", "J [N s]", "dt [s]", "steady z [N]", "settled", "cpu RTF");
+      std::printf("%-7s %6s %4s %8s %17s %17s %17s %6s %9s %9s %7s %17s %8s %8s\n", "net", "rate", "seed", "dy [m]", "peak raw [N]",
+                  "peak filt. [N]", "arrest raw [N]", "end", "J [N s]", "dt [s]", "reach", "steady z [N]", "settled", "cpu RTF");
     for (const auto& [nx, ny] : net_list)
       for (double r : rates)
         for (std::uint64_t seed : seeds)
@@ -241,12 +242,12 @@ int main(int argc, char** argv) {
             const nlohmann::json c = run_convergence(base, nx, ny, r, trace, seed, hysteresis_loss, dy);
             out.push_back(c);
             if (!json)
-              std::printf("%-7s %6.0f %4llu %8.1e %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6.3f %9.3f %9.3f %8.3f %8.3f %5s@%.0fs %7.1fx\n",
+              std::printf("%-7s %6.0f %4llu %8.1e %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %6.3f %9.3f %9.3f %7.3f %8.3f %8.3f %5s@%.0fs %7.1fx\n",
                           c["net"].get<std::string>().c_str(), r, static_cast<unsigned long long>(seed), dy, c["peak_tension_n"][0].get<double>(),
                           c["peak_tension_n"][1].get<double>(), c["peak_tension_filtered_n"][0].get<double>(),
                           c["peak_tension_filtered_n"][1].get<double>(), c["arrest_peak_tension_n"][0].get<double>(),
                           c["arrest_peak_tension_n"][1].get<double>(), c["arrest_end_s"].get<double>(), c["net_impulse_ns"].get<double>(),
-                          c["impact_dt_s"].get<double>(), c["steady_vertical_n"][0].get<double>(),
+                          c["impact_dt_s"].get<double>(), c["taut_reach_m"].get<double>(), c["steady_vertical_n"][0].get<double>(),
                           c["steady_vertical_n"][1].get<double>(), c["settled"].get<bool>() ? "yes" : "no",
                           c["settled_t_s"].get<double>(), c["rtf_cpu"].get<double>());
           }

@@ -8,7 +8,8 @@
 // ARREST alone (the first snap), raw and filtered, apart from the whole run's peak, which after
 // the arrest can be a later snap of the aircraft thrown about in the net (docs/SIMULATOR.md
 // "Convergence"); the window is production's, sim::ArrestWindow (netrec/sim/arrest_window.h),
-// the one netrec-hil's summary.json reports.
+// the one netrec-hil's summary.json reports. And the net's reach: how far the aircraft got through
+// the formation before the net went taut.
 #pragma once
 
 #include <algorithm>
@@ -33,6 +34,10 @@ struct CatchMetrics {
   double arrest_peak_tension_n[2] = {0, 0};           // raw, during the arrest (first snap)
   double arrest_peak_tension_filtered_n[2] = {0, 0};  // filtered, during the arrest
   double arrest_end_s = -1;                           // after the first hook; -1 = not arrested
+  // How far the aircraft advanced through the formation, along the runway, from the first hook
+  // until the wires together first carried kTautN: the net's reach before it went taut, set by
+  // how much twine the hooks leave free (-1 = never taut).
+  double taut_reach_m = -1;
   double net_impulse_ns = 0;                   // |simulated m_n (v_n+ - v_n-)| (truth.impact)
   double model_impulse_ns = 0;                 // eq. 25 at the simulated dt
   double impact_dt_s = 0;
@@ -59,6 +64,7 @@ class CatchMeter {
   // After every World::step() (one physics step).
   void observe(const Truth& t) {
     m_.finite &= t.finite;
+    observe_reach(t);
     const bool in_arrest = arrest_.observe(t, course_rad_);
     m_.arrest_end_s = arrest_.end_s();
     for (int i = 0; i < 2; ++i) {
@@ -126,8 +132,26 @@ class CatchMeter {
 
   static constexpr double kWindowS = 2.0;
   static constexpr double kSettleTolerance = 0.005;
+  static constexpr double kTautN = 100.0;  // ~3 x the hung weight: the snap, not the drag before it
 
  private:
+  // The aircraft's position along the runway, ahead of the multirotors' midpoint.
+  double along_formation_m(const Truth& t) const {
+    const auto& a = t.aircraft.position_ned_m;
+    const auto& p1 = t.multirotors[0].position_ned_m;
+    const auto& p2 = t.multirotors[1].position_ned_m;
+    return (a[0] - 0.5 * (p1[0] + p2[0])) * std::cos(course_rad_) + (a[1] - 0.5 * (p1[1] + p2[1])) * std::sin(course_rad_);
+  }
+
+  void observe_reach(const Truth& t) {
+    if (t.first_hook_t_s < 0 || m_.taut_reach_m >= 0) return;
+    if (!have_hook_start_) {
+      hook_start_m_ = along_formation_m(t);
+      have_hook_start_ = true;
+    }
+    if (t.wires[0].tension_n + t.wires[1].tension_n >= kTautN) m_.taut_reach_m = along_formation_m(t) - hook_start_m_;
+  }
+
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
   // The vertical velocity of the hung load's centre of mass (aircraft + net).
@@ -158,6 +182,8 @@ class CatchMeter {
   double win_start_s_ = 0;
   double win_vz_sum_ = 0, prev_vz_ = 0;
   bool have_prev_ = false;
+  double hook_start_m_ = 0;
+  bool have_hook_start_ = false;
 };
 
 // The paper's catch flown by the test fixture until the swing has settled (or max_s), metered.

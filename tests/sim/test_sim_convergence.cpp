@@ -32,17 +32,22 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
   const test::CatchMetrics m = test::fly_metered_catch(cfg, 1);
   if (offset_m != 0.0) std::printf("offset %g m: ", offset_m);
   std::printf("%dx%d @ %.0f Hz, hysteresis %.2f: peak %.2f / %.2f N raw, %.2f / %.2f N filtered, arrest %.2f / %.2f N raw, "
-              "%.2f / %.2f N filtered, impulse %.3f N s (model %.3f, dt %.3f s), steady %.3f / %.3f N, settled %d at %.1f s\n",
+              "%.2f / %.2f N filtered, impulse %.3f N s (model %.3f, dt %.3f s), taut after %.3f m, steady %.3f / %.3f N, settled %d at %.1f s\n",
               nx, ny, rate_hz, hysteresis_loss, m.peak_tension_n[0], m.peak_tension_n[1], m.peak_tension_filtered_n[0],
               m.peak_tension_filtered_n[1], m.arrest_peak_tension_n[0], m.arrest_peak_tension_n[1],
               m.arrest_peak_tension_filtered_n[0], m.arrest_peak_tension_filtered_n[1], m.net_impulse_ns, m.model_impulse_ns,
-              m.impact_dt_s, m.steady_vertical_n[0], m.steady_vertical_n[1], m.settled ? 1 : 0, m.settled_t_s);
+              m.impact_dt_s, m.taut_reach_m, m.steady_vertical_n[0], m.steady_vertical_n[1], m.settled ? 1 : 0, m.settled_t_s);
   std::printf("  rests across the formation (1 = under multirotor 1): aircraft %.3f, net %.3f\n", m.aircraft_share_mr1, m.net_share_mr1);
   return m;
 }
 
 void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
   EXPECT_NEAR(b.net_impulse_ns, a.net_impulse_ns, 0.05 * a.net_impulse_ns) << what << " impulse";
+  // NOT ASSERTED: the net's reach before it goes taut. A hook holds the caught point of its
+  // triangle (barycentric weights), which binds the whole triangle to it, so the coarse net goes
+  // taut early: 11x7 after 3.054 m, 21x13 after 3.304 m (-7.6 %; docs/SIMULATOR.md
+  // "Convergence" (j), with the hook models tried against it). Recorded.
+  testing::Test::RecordProperty(std::string(what) + " reach ratio", std::to_string(b.taut_reach_m / a.taut_reach_m));
   // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e), (i)): the whole run's peak of one catch.
   // With the snag points it is mostly the arrest's, and its distribution over seeds converges
   // from 21x13 up; one catch's stays chaotic (a later snap can top the arrest: 21x13 at 2 kHz,

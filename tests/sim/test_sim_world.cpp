@@ -378,7 +378,9 @@ TEST(SimWorld, SnagsMakeTheArrestThePeak) {
   ASSERT_GE(free.peak_after_hook_s, 0.0);
   EXPECT_LT(held.peak_after_hook_s, 0.8);
   EXPECT_GT(free.peak_after_hook_s, 1.2);  // the same measure tells the old model apart
-  EXPECT_LT(held.peak_tension_n, free.peak_tension_n);
+  // Not compared: which peak is higher. The hooks-only second snap was the higher (302.3 against
+  // 238.8 N) while the stalled wing's lift was 0.9 sin 2 alpha; with the flat plate's own
+  // cd_90 / 2 sin 2 alpha (aircraft_aero.cpp) it climbs less and falls softer, 180.8 N.
   // Both climb: what is left of the kite (docs/SIMULATOR.md "Known limits").
   EXPECT_LT(held.min_depth_m, 1.5);
   EXPECT_LT(free.min_depth_m, 1.5);

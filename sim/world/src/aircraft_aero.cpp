@@ -11,8 +11,11 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 double lift_coefficient(const AircraftConfig& c, double alpha) {
   const double a_stall = c.cl_max / c.cl_alpha_per_rad;
   if (std::abs(alpha) <= a_stall) return c.cl_alpha_per_rad * alpha;
-  // Beyond stall: blend to a flat plate, continuous at the stall angle.
-  const double plate = 0.9 * std::sin(2.0 * alpha);
+  // Beyond stall: blend to a flat plate, continuous at the stall angle. A stalled plate's force
+  // is normal to it, C_N = cd_90 sin(alpha), so its lift is C_N cos(alpha) = cd_90 / 2 sin(2 alpha)
+  // and its drag the cd_90 sin^2(alpha) of aircraft_aero (Viterna & Corrigan, NASA CP-2230, 1982:
+  // the same C_D,max in both; theirs for this aspect ratio is 1.11 + 0.018 AR = 1.21).
+  const double plate = 0.5 * c.cd_90 * std::sin(2.0 * alpha);
   const double at_stall = std::copysign(c.cl_max, alpha);
   const double w = std::min(1.0, (std::abs(alpha) - a_stall) / (10.0 * kDeg));
   return (1.0 - w) * at_stall + w * plate;

@@ -1,7 +1,8 @@
 // Fixed-wing (flying wing) aerodynamics and its pre-capture path-holding autopilot (pure math).
 //
-// Aero: lift CL(alpha) linear to cl_max then flat-plate-like 0.9 sin(2 alpha) beyond stall
-// (continuous); drag CD = cd0 + k CL^2 + cd_90 sin^2(alpha) — the cd_90 term is what damps the
+// Aero: lift CL(alpha) linear to cl_max then a stalled flat plate's cd_90 / 2 sin(2 alpha) beyond
+// stall (continuous); drag CD = cd0 + k CL^2 + cd_90 sin^2(alpha), so that beyond stall the force
+// is normal to the plate but for cd0 + k CL^2 (Viterna & Corrigan) — the cd_90 term is what damps the
 // captured aircraft's swing (without it it swings like an undamped pendulum); side drag on the
 // side velocity; rotational damping. All from the air-relative velocity (wind included).
 // Autopilot (before capture only): airspeed hold by thrust, attitude hold (wings level, trim

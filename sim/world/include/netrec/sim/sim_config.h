@@ -129,7 +129,7 @@ struct AircraftConfig {
   double cl_max = 1.1;
   double cd0 = 0.03;
   double induced_drag_k = 0.06;
-  double cd_90 = 1.2;                         // flat-plate drag at 90 deg (after capture)
+  double cd_90 = 1.2;                         // flat-plate normal force (drag at 90 deg; the stalled lift's too)
   double rotational_damping_nms = 0.3;        // aerodynamic damping of the body rates
   double hull_margin_m = 0.01;
 };
