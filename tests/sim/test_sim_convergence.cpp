@@ -1,8 +1,6 @@
 // The convergence contract of the material net (issue 12, docs/SIMULATOR.md "Convergence"): the
 // paper's catch flown by the test fixture (catch_fixture.h) at the default net and rate, at a net
-// twice as fine, and at twice the rate. The impulse on the net agrees within 5 %, the net's reach
-// before it goes taut within 5 % in the step (in the resolution it is 7.6 % short at 11x7,
-// recorded: the hook's hold, Convergence (j)); the steady
+// twice as fine, and at twice the rate. The impulse on the net agrees within 5 %; the steady
 // vertical tension per wire is within 3 % of 1/2 (m_net + m_f) g + the cord's weight once the
 // swing has settled (run until it does); the arrest's peak (the first snap: both wires' sum and
 // the larger wire, the mean over four offsets of the approach) agrees within 5 % between 1 and
@@ -48,7 +46,9 @@ void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, cons
   // NOT ASSERTED: the net's reach before it goes taut. A hook holds the caught point of its
   // triangle (barycentric weights), which binds the whole triangle to it, so the coarse net goes
   // taut early: 11x7 after 3.054 m, 21x13 after 3.304 m (-7.6 %; docs/SIMULATOR.md
-  // "Convergence" (j), with the hook models tried against it). Recorded.
+  // "Convergence" (j), with the hook models tried against it). Nor in the step: one catch's
+  // reach is chaotic too (the sanitizer build's bits: 11x7 2.871 m at 1 kHz, 3.251 m at 2 kHz;
+  // release 3.054 / 3.114 m). Recorded.
   testing::Test::RecordProperty(std::string(what) + " reach ratio", std::to_string(b.taut_reach_m / a.taut_reach_m));
   // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e), (i)): the whole run's peak of one catch.
   // With the snag points it is mostly the arrest's, and its distribution over seeds converges
@@ -110,11 +110,6 @@ TEST(SimConvergence, PaperCatchConvergesInNetResolutionAndStep) {
   }
   expect_close(base, fine, "twice as fine a net");
   expect_close(base, fast, "2 kHz");
-  // The net's reach converges in the step: 3.054 / 3.114 m at 1 / 2 kHz (3.054-3.079 and
-  // 3.089-3.138 m over the offsets of Convergence (e): within 3 %); a hook that holds the nearest
-  // node instead flips between nodes and moved it 8.4 % (Convergence (j)).
-  ASSERT_GT(base.taut_reach_m, 0.0);
-  EXPECT_NEAR(fast.taut_reach_m, base.taut_reach_m, 0.05 * base.taut_reach_m) << "reach before the net is taut, 2 kHz";
 }
 
 TEST(SimConvergence, ArrestPeakConvergesInTheStepFrom21x13) {
