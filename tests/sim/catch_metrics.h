@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "catch_fixture.h"
@@ -145,11 +146,8 @@ class CatchMeter {
 
   void observe_reach(const Truth& t) {
     if (t.first_hook_t_s < 0 || m_.taut_reach_m >= 0) return;
-    if (!have_hook_start_) {
-      hook_start_m_ = along_formation_m(t);
-      have_hook_start_ = true;
-    }
-    if (t.wires[0].tension_n + t.wires[1].tension_n >= kTautN) m_.taut_reach_m = along_formation_m(t) - hook_start_m_;
+    if (!hook_start_m_) hook_start_m_ = along_formation_m(t);
+    if (t.wires[0].tension_n + t.wires[1].tension_n >= kTautN) m_.taut_reach_m = along_formation_m(t) - *hook_start_m_;
   }
 
   static constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
@@ -182,8 +180,7 @@ class CatchMeter {
   double win_start_s_ = 0;
   double win_vz_sum_ = 0, prev_vz_ = 0;
   bool have_prev_ = false;
-  double hook_start_m_ = 0;
-  bool have_hook_start_ = false;
+  std::optional<double> hook_start_m_;  // along_formation_m at the first hooked truth
 };
 
 // The paper's catch flown by the test fixture until the swing has settled (or max_s), metered.

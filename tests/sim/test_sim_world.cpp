@@ -356,6 +356,29 @@ AfterArrest fly_after_arrest(const SimConfig& cfg) {
   return r;
 }
 
+// The catch meter's reach (catch_metrics.h) on synthetic truths: the formation at 7 m/s, the
+// aircraft at 15 m/s with a sideways drift (not along the runway, so not counted); the first hook
+// at t = 1 s, the wires together at 50 N until t = 1.4 s, then 120 N: the aircraft advanced
+// 8 m/s x 0.4 s = 3.2 m through the formation. A 300 N spike before the hook and the later
+// tensions do not move it.
+TEST(CatchMeter, ReachIsTheAdvanceThroughTheFormationUntilTheNetIsTaut) {
+  const SimConfig cfg;  // course 0: along the runway = north
+  ASSERT_EQ(cfg.aircraft.course_deg, 0.0);
+  test::CatchMeter meter(cfg);
+  for (int k = 0; k <= 2000; ++k) {
+    Truth t;
+    t.t_s = 0.001 * k;
+    t.first_hook_t_s = t.t_s >= 1.0 ? 1.0 : -1.0;
+    t.aircraft.position_ned_m = {-10.0 + 15.0 * t.t_s, 0.3 * t.t_s, 0.0};
+    t.multirotors[0].position_ned_m = {7.0 * t.t_s, 2.5, -2.6};
+    t.multirotors[1].position_ned_m = {7.0 * t.t_s, -2.5, -2.6};
+    const double each_n = k == 500 ? 150.0 : (t.t_s >= 1.4 - 1e-9 ? 60.0 : 25.0);
+    for (auto& w : t.wires) w.tension_n = each_n;
+    meter.observe(t);
+  }
+  EXPECT_NEAR(meter.metrics().taut_reach_m, 3.2, 1e-9);
+}
+
 TEST(SimWorld, SnagsMakeTheArrestThePeak) {
   // The paper's impact is perfectly inelastic: aircraft and net stick together (eq. 21-24). With
   // the nose and leading-edge hooks alone the net holds the front only: after the arrest the
