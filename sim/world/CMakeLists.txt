@@ -18,6 +18,7 @@ add_library(netrec_sim
   src/dryden.cpp
   src/aircraft_aero.cpp
   src/net_geometry.cpp
+  src/hook_hold.cpp
   src/arrest_window.cpp
   src/airframe_outline.cpp)
 target_include_directories(netrec_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

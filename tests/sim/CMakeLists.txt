@@ -9,7 +9,7 @@ foreach(_t netrec_gnss netrec_tension netrec_fw_host netrec_firmware netrec_can)
 endforeach()
 netrec_add_gtest(NAME test_sim_unit
   SOURCES test_sim_config.cpp test_sim_random_wind.cpp test_sim_pacer.cpp test_sim_sensors.cpp test_sim_autopilot.cpp test_sim_net_material.cpp
-          test_sim_arrest_window.cpp test_sim_airframe_outline.cpp test_sim_aircraft_aero.cpp
+          test_sim_arrest_window.cpp test_sim_airframe_outline.cpp test_sim_aircraft_aero.cpp test_sim_net_snap.cpp
   LIBS ${_sim_unit_libs}
   LABELS unit)
 if(TARGET netrec_gnss)

@@ -93,19 +93,37 @@ MaxwellArms cord_arms() {
 
 TEST(NetMaterial, StiffnessFollowsTheMaterialNotTheResolution) {
   // k = EA_strip / L: an interior tie of a square cell is EA_twine / mesh_bar at any resolution
-  // (its loading stiffness: the backbone plus the slipping knot friction, (1 + zeta) k_backbone).
+  // (its loading stiffness: the backbone plus the slipping knot friction, (1 + zeta) k_backbone);
+  // a top tie also holds the headrope, (EA_twine (dy / 2) / mesh_bar + EA_rope) / dx.
   for (auto [nx, ny] : {std::pair{11, 7}, {21, 13}, {41, 25}}) {
     SimConfig cfg;
     cfg.net.nodes_across = nx;
     cfg.net.nodes_down = ny;
     const MaterialNet n = hung_net(cfg);
-    const double k_interior = cfg.net.material.twine_ea_n / cfg.net.material.mesh_bar_m;
+    const auto& mat = cfg.net.material;
+    const double k_interior = mat.twine_ea_n / mat.mesh_bar_m;
+    const double dx = cfg.net.width_m / (nx - 1), dy = cfg.net.height_m / (ny - 1);
+    const double k_top = (mat.twine_ea_n * 0.5 * dy / mat.mesh_bar_m + cfg.net.headrope.ea_n) / dx;
     double k_max = 0, m = 0;
+    int top_ties = 0;
     for (std::size_t i = 0; i < n.net.ties().size(); ++i) {
+      const Tie& t = n.net.ties()[i];
       const double zeta = n.net.tie_knots().empty() ? 0.0 : n.net.tie_knots()[i].friction_ratio;
-      k_max = std::max(k_max, n.net.ties()[i].k_npm * (1.0 + zeta));
+      if (t.a < static_cast<std::uint32_t>(nx) && t.b < static_cast<std::uint32_t>(nx)) {  // both on the top row
+        EXPECT_NEAR(t.k_npm * (1.0 + zeta), k_top, 1e-9 * k_top) << nx << "x" << ny << " top tie " << t.a;
+        ++top_ties;
+        continue;
+      }
+      k_max = std::max(k_max, t.k_npm * (1.0 + zeta));
     }
+    EXPECT_EQ(top_ties, nx - 1);
     EXPECT_NEAR(k_max, k_interior, 1e-9 * k_interior) << nx << "x" << ny;
+    double top_kg = 0;
+    for (int ix = 0; ix < nx; ++ix) top_kg += n.net.mass_kg()[static_cast<std::size_t>(ix)];
+    const double netting_kgpm2 = cfg.net.areal_density_kgpm2 - cfg.net.headrope.linear_density_kgpm / cfg.net.height_m;
+    const double cords_kg = 2 * cfg.wires.material.linear_density_kgpm * cfg.wires.length_m;
+    EXPECT_NEAR(top_kg, netting_kgpm2 * cfg.net.width_m * 0.5 * dy + cfg.net.headrope.linear_density_kgpm * cfg.net.width_m + cords_kg,
+                1e-12);
     m = total_mass(n.net);
     EXPECT_NEAR(m, cfg.net_mass_kg() + 2 * cfg.wires.material.linear_density_kgpm * cfg.wires.length_m, 1e-12);
     EXPECT_NEAR(n.net.cords()[0].k_npm, cfg.wires.material.ea_n / cfg.wires.length_m, 1e-9);

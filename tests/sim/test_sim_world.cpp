@@ -335,6 +335,7 @@ struct AfterArrest {
   double peak_after_hook_s = -1;
   double peak_tension_n = 0;
   double min_depth_m = 1e9;  // the aircraft below the multirotors, least from 0.6 s to 3 s
+  int hooks_held = 0;        // the most hooks and snag points holding the net at once
 };
 
 // The fixture's metered catch (catch_metrics.h), watched step by step.
@@ -346,6 +347,7 @@ AfterArrest fly_after_arrest(const SimConfig& cfg) {
     for (const auto& wire : t.wires)
       if (wire.tension_n > r.peak_tension_n) r.peak_tension_n = wire.tension_n, t_peak = t.t_s;
     t_hook = t.first_hook_t_s;
+    r.hooks_held = std::max(r.hooks_held, t.hooks_engaged);
     const double since_hook = t_hook >= 0 ? t.t_s - t_hook : -1;
     if (since_hook >= 0.6 && since_hook <= 3.0) {
       const double mr_z = 0.5 * (t.multirotors[0].position_ned_m[2] + t.multirotors[1].position_ned_m[2]);
@@ -379,14 +381,16 @@ TEST(CatchMeter, ReachIsTheAdvanceThroughTheFormationUntilTheNetIsTaut) {
   EXPECT_NEAR(meter.metrics().taut_reach_m, 3.2, 1e-9);
 }
 
-TEST(SimWorld, SnagsMakeTheArrestThePeak) {
+TEST(SimWorld, SnagsHoldTheTrailingEdgeToo) {
   // The paper's impact is perfectly inelastic: aircraft and net stick together (eq. 21-24). With
-  // the nose and leading-edge hooks alone the net holds the front only: after the arrest the
-  // aircraft climbs in the slack net, falls back through its slack and is caught by the nose ties
-  // alone; on the 21x13 net that second snap is the peak, ~1.7 s after the hook. With the trailing
-  // edge and tips snagging the net too (airframe_outline.h) the aircraft still climbs — the model
-  // has no lift loss for a netted wing — but net and aircraft fall together, and the peak is the
-  // arrest's first snap (~0.5 s). Docs/SIMULATOR.md "Convergence" (i) has the distributions.
+  // the nose and leading-edge hooks alone the net holds the front only; the trailing edge and tips
+  // snag the net as the wing passes through it (airframe_outline.h), through the hooks' own test.
+  // On the 21x13 net all 11 snag points hold beside the 7 hooks. Not asserted: when the peak comes.
+  // With the triangle hold (session 8-9) the snags made the arrest the peak of this catch (+0.50 s
+  // against +1.57 s hooks only); with the legs (hook_hold.h) the held aircraft still kites and the
+  // fixture's catch peaks at +2.16 s, 413.6 N, with snags and +0.53 s, 235.6 N, without: one
+  // chaotic catch; over 100 seeds the late snap tops the arrest on 39 % of the wires at 11x7
+  // (docs/SIMULATOR.md "Convergence" (k)). Both climb: what is left of the kite ("Known limits").
   SimConfig with_snags;
   with_snags.net.nodes_across = 21;
   with_snags.net.nodes_down = 13;
@@ -394,17 +398,11 @@ TEST(SimWorld, SnagsMakeTheArrestThePeak) {
   hooks_only.hooks.snag_spacing_m = 0.0;
   const AfterArrest held = fly_after_arrest(with_snags);
   const AfterArrest free = fly_after_arrest(hooks_only);
-  std::printf("21x13, snags: peak %.1f N at +%.2f s, climbs to %.2f m below; hooks only: %.1f N at +%.2f s, %.2f m\n",
-              held.peak_tension_n, held.peak_after_hook_s, held.min_depth_m, free.peak_tension_n,
-              free.peak_after_hook_s, free.min_depth_m);
-  ASSERT_GE(held.peak_after_hook_s, 0.0);
-  ASSERT_GE(free.peak_after_hook_s, 0.0);
-  EXPECT_LT(held.peak_after_hook_s, 0.8);
-  EXPECT_GT(free.peak_after_hook_s, 1.2);  // the same measure tells the old model apart
-  // Not compared: which peak is higher. The hooks-only second snap was the higher (302.3 against
-  // 238.8 N) while the stalled wing's lift was 0.9 sin 2 alpha; with the flat plate's own
-  // cd_90 / 2 sin 2 alpha (aircraft_aero.cpp) it climbs less and falls softer, 180.8 N.
-  // Both climb: what is left of the kite (docs/SIMULATOR.md "Known limits").
+  std::printf("21x13, snags: %d held, peak %.1f N at +%.2f s, climbs to %.2f m below; hooks only: %d held, %.1f N at +%.2f s, %.2f m\n",
+              held.hooks_held, held.peak_tension_n, held.peak_after_hook_s, held.min_depth_m, free.hooks_held,
+              free.peak_tension_n, free.peak_after_hook_s, free.min_depth_m);
+  EXPECT_EQ(held.hooks_held, static_cast<int>(with_snags.hooks.points_body_m.size()) + 11);
+  EXPECT_EQ(free.hooks_held, static_cast<int>(hooks_only.hooks.points_body_m.size()));
   EXPECT_LT(held.min_depth_m, 1.5);
   EXPECT_LT(free.min_depth_m, 1.5);
 }

@@ -57,35 +57,32 @@ void World::Impl::update_hooks() {
         record_impact_start();
         truth.first_hook_t_s = t_now;
       }
-      // The hook holds the net where it caught it: a tie from the hook to that point of the
-      // triangle, at its current length (no pull at engagement; snapping the net onto the hook
-      // gave 450 N spikes in the experiments, shared/notes/bullet-net.md). Its stiffness is the
-      // local mesh's (one square cell of twine strip, EA_twine / mesh_bar): the same at any
-      // net resolution.
+      // The hook holds the net where it caught it by legs to the caught cell's corners, each as
+      // long as the twine between (hook_hold.h), at no less than its current length (no pull at
+      // engagement; snapping the net onto the hook gave 450 N spikes in the experiments,
+      // shared/notes/bullet-net.md). The caught twine's material: stiffness, loss, hysteresis.
       const auto& f = geom.faces[static_cast<std::size_t>(face)];
-      HookTie tie;
-      tie.node = {f[0], f[1], f[2]};
-      tie.weight = detail::closest_point_weights(p, cloth.x()[f[0]], cloth.x()[f[1]], cloth.x()[f[2]]);
-      tie.rest_m = (cloth.hook_net_point(tie) - p).norm();
-      // The caught twine's material: the same loading stiffness, loss and hysteresis.
+      detail::CaughtPoint caught{{f[0], f[1], f[2]}, detail::closest_point_weights(p, cloth.x()[f[0]], cloth.x()[f[1]], cloth.x()[f[2]])};
       const auto& mat = cfg.net.material;
-      const double k_load = mat.twine_ea_n / mat.mesh_bar_m;
-      const detail::Hysteresis hy = detail::hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio);
-      tie.k_npm = k_load * hy.backbone_scale;
-      tie.knot = detail::knot_for(hy, k_load);
-      tie.arms = cloth.tie_arms();  // the twine's viscoelastic law; its arms start relaxed
-      tie.point_m = p;
-      tie.point_mps = point_velocity(*aircraft, p);
+      const detail::LegMaterial legs_of{mat.twine_ea_n, mat.mesh_bar_m,
+                                         detail::hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio),
+                                         cloth.tie_arms()};
       hk.engaged = true;
-      hk.tie = static_cast<int>(cloth.add_hook(tie));
+      hk.tie = static_cast<int>(cloth.hooks().size());
+      for (const HookTie& leg : detail::hook_legs(grid, caught, cloth.x(), p, point_velocity(*aircraft, p), legs_of))
+        cloth.add_hook(leg);
+      hk.tie_count = 4;
     }
   }
   // Hook strength: the mean force the net put on the hook over the last step.
   if (cfg.hooks.break_force_n > 0) {
     for (auto& hk : hooks) {
       if (hk.tie < 0) continue;
-      if (cloth.hooks()[static_cast<std::size_t>(hk.tie)].mean_tension_n > cfg.hooks.break_force_n) {
-        cloth.release_hook(static_cast<std::size_t>(hk.tie));
+      // The hook's pull: its legs' mean forces together.
+      Vector3d pull_n = Vector3d::Zero();
+      for (int j = 0; j < hk.tie_count; ++j) pull_n += cloth.hooks()[static_cast<std::size_t>(hk.tie + j)].mean_force_n;
+      if (pull_n.norm() > cfg.hooks.break_force_n) {
+        for (int j = 0; j < hk.tie_count; ++j) cloth.release_hook(static_cast<std::size_t>(hk.tie + j));
         hk.broken = true;
         hk.tie = -1;
       }

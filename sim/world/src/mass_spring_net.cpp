@@ -306,12 +306,17 @@ void MassSpringNet::element_forces(double t_in_step_s, double weight) {
   for (std::size_t i = 0; i < hooks_.size(); ++i) {
     HookTie& h = hooks_[i];
     if (!h.active) continue;
-    const Vector3d d = hook_net_point(h) - (h.point_m + h.point_mps * t_in_step_s);
+    // A hook's leg holds one node (hook_hold.h): no weighted point to form or spread.
+    const bool one_node = h.weight[1] == 0.0 && h.weight[2] == 0.0 && h.weight[0] == 1.0;
+    const Vector3d d = (one_node ? x_[h.node[0]] : hook_net_point(h)) - (h.point_m + h.point_mps * t_in_step_s);
     const double len = d.norm();
     const double tension = element_tension(h.k_npm, len - h.rest_m, h.knot, h.arm_state, hook_steps_[i]);
     if (tension <= 0) continue;
     const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the net
-    for (int j = 0; j < 3; ++j) f_[h.node[j]] -= h.weight[j] * fu;
+    if (one_node)
+      f_[h.node[0]] -= fu;
+    else
+      for (int j = 0; j < 3; ++j) f_[h.node[j]] -= h.weight[j] * fu;
     h.mean_force_n += weight * fu;
     h.mean_tension_n += weight * tension;
   }

@@ -26,6 +26,7 @@ void World::Impl::build_net(const Vector3d& top_left, const Vector3d& top_right,
     corner_node[0] = mn.corner_node[0];
     corner_node[1] = mn.corner_node[1];
     geom = detail::make_grid_geometry(nc.nodes_across, nc.nodes_down);
+    grid = {nc.nodes_across, nc.nodes_down, nc.width_m / (nc.nodes_across - 1), nc.height_m / (nc.nodes_down - 1)};
     detail::finish_geometry(geom, cloth.x());
     net_aero_force.assign(cloth.size(), Vector3d::Zero());
   } else {
@@ -59,9 +60,13 @@ void World::Impl::couple_net() {
   }
   for (const Hook& hk : hooks) {
     if (hk.tie < 0) continue;
-    HookTie& t = cloth.hook(static_cast<std::size_t>(hk.tie));
-    t.point_m = to_eigen(aircraft->getCenterOfMassTransform() * to_bt(hk.local));
-    t.point_mps = point_velocity(*aircraft, t.point_m);
+    const Vector3d p = to_eigen(aircraft->getCenterOfMassTransform() * to_bt(hk.local));
+    const Vector3d p_mps = point_velocity(*aircraft, p);
+    for (int j = 0; j < hk.tie_count; ++j) {
+      HookTie& leg = cloth.hook(static_cast<std::size_t>(hk.tie + j));
+      leg.point_m = p;
+      leg.point_mps = p_mps;
+    }
   }
   cloth.external_force_n() = net_aero_force;
   cloth.advance(h, Vector3d(0, 0, cfg.world.gravity_mps2));
@@ -72,8 +77,10 @@ void World::Impl::couple_net() {
   }
   for (const Hook& hk : hooks) {
     if (hk.tie < 0) continue;
-    const HookTie& t = cloth.hooks()[static_cast<std::size_t>(hk.tie)];
-    aircraft->applyForce(to_bt(t.mean_force_n), to_bt(t.point_m) - aircraft->getCenterOfMassPosition());
+    for (int j = 0; j < hk.tie_count; ++j) {
+      const HookTie& leg = cloth.hooks()[static_cast<std::size_t>(hk.tie + j)];
+      aircraft->applyForce(to_bt(leg.mean_force_n), to_bt(leg.point_m) - aircraft->getCenterOfMassPosition());
+    }
   }
 }
 

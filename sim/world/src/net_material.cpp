@@ -95,8 +95,11 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
   // Each node carries the twine of its tributary area (edge nodes half, corners a quarter). A tie
   // stands for the strip of twines of its tributary width: the square-hung mesh has
   // width / mesh_bar twines in parallel, so EA_strip = EA_twine * width / bar and
-  // k = EA_strip / L_tie. No diagonals: a square mesh has no shear stiffness.
+  // k = EA_strip / L_tie. No diagonals: a square mesh has no shear stiffness. The top ties also
+  // hold the headrope, k = (EA_strip + EA_rope) / L_tie, and the top nodes its mass by tributary
+  // length, taken out of the net's areal mass (the finished net's figure).
   const auto& nc = cfg.net;
+  const auto& rope = nc.headrope;
   const auto& mat = nc.material;
   const int nx = nc.nodes_across, ny = nc.nodes_down;
   const double dx = nc.width_m / (nx - 1), dy = nc.height_m / (ny - 1);
@@ -105,6 +108,8 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
   const Vector3d down(0, 0, nc.height_m);
   auto tributary = [](int i, int n, double d) { return (i == 0 || i == n - 1) ? 0.5 * d : d; };
   auto id = [nx](int ix, int iy) { return static_cast<std::uint32_t>(ix + iy * nx); };
+  const double rope_kg = rope.linear_density_kgpm * nc.width_m;
+  const double netting_kgpm2 = nc.areal_density_kgpm2 - rope_kg / (nc.width_m * nc.height_m);
   std::vector<Vector3d> x0(static_cast<std::size_t>(nx * ny));
   std::vector<double> m0(x0.size());
   std::vector<Tie> ties;
@@ -113,9 +118,11 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
     for (int ix = 0; ix < nx; ++ix) {
       const double u = static_cast<double>(ix) / (nx - 1), w = static_cast<double>(iy) / (ny - 1);
       x0[id(ix, iy)] = top_left + u * (top_right - top_left) + w * down;
-      m0[id(ix, iy)] = nc.areal_density_kgpm2 * tributary(ix, nx, dx) * tributary(iy, ny, dy);
+      m0[id(ix, iy)] = netting_kgpm2 * tributary(ix, nx, dx) * tributary(iy, ny, dy) +
+                       (iy == 0 ? rope.linear_density_kgpm * tributary(ix, nx, dx) : 0.0);
       if (ix + 1 < nx) {
-        const double k = mat.twine_ea_n * tributary(iy, ny, dy) / mat.mesh_bar_m / dx;
+        const double rope_ea = iy == 0 ? rope.ea_n : 0.0;
+        const double k = (mat.twine_ea_n * tributary(iy, ny, dy) / mat.mesh_bar_m + rope_ea) / dx;
         ties.push_back({id(ix, iy), id(ix + 1, iy), dx, k * hy.backbone_scale});
         if (hy.friction_ratio > 0) knots.push_back(knot_for(hy, k));
       }

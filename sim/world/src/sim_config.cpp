@@ -84,6 +84,12 @@ void read_cord_material(TableReader r, CordMaterialConfig& c) {
   r.finish();
 }
 
+void read_headrope(TableReader r, HeadropeConfig& c) {
+  r.number("ea_n", c.ea_n, 0.0, 1e9);
+  r.number("linear_density_kgpm", c.linear_density_kgpm, 0.0, 10.0);
+  r.finish();
+}
+
 void read_net(TableReader r, NetConfig& c) {
   r.enumeration("model", c.model, {{"soft", NetModel::kSoft}, {"rigid", NetModel::kRigid}});
   r.number("width_m", c.width_m, 0.5, 50.0);
@@ -96,6 +102,7 @@ void read_net(TableReader r, NetConfig& c) {
   reject_removed(r, {"link_stiffness", "anchor_hardness", "friction", "damping", "position_iterations", "collision_margin_m"},
                  "the net's stiffness comes from [net.material] (docs/SIMULATOR.md, \"Material model\")");
   read_net_material(TableReader(r.table("material"), r.child_name("material")), c.material);
+  read_headrope(TableReader(r.table("headrope"), r.child_name("headrope")), c.headrope);
   r.finish();
 }
 
@@ -297,6 +304,9 @@ void validate_sim_config(const SimConfig& c) {
   req(c.multirotor.thrust_to_hover_ratio > 1.0, "multirotor.thrust_to_hover_ratio: must be > 1 (else it cannot hover)");
   req(c.net.nodes_across >= 3 && c.net.nodes_down >= 3, "net.nodes_across/nodes_down: must be >= 3");
   req(c.net_mass_kg() > 0, "net: width_m * height_m * areal_density_kgpm2 must be > 0");
+  req(c.net.headrope.linear_density_kgpm * c.net.width_m < c.net_mass_kg(),
+      "net.headrope.linear_density_kgpm: the headrope (x net.width_m) must weigh less than the whole net "
+      "(net.areal_density_kgpm2 x area, which includes it)");
   req(c.wires.length_m > 0 && c.wires.material.ea_n > 0, "wires.length_m, wires.material.ea_n: must be > 0");
   req(c.net.material.twine_ea_n > 0 && c.net.material.mesh_bar_m > 0, "net.material.twine_ea_n, mesh_bar_m: must be > 0");
   req(c.aircraft.mass_kg > 0, "aircraft.mass_kg: must be > 0");

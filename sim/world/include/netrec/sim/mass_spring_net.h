@@ -1,8 +1,8 @@
 // The net as a lumped mass–spring system whose stiffness comes from the material (docs/SIMULATOR.md,
 // "Net"): nodes carry the twine's mass by tributary area, ties are pull-only viscoelastic strips
 // of twine (backbone k = EA_strip / L_tie plus the material's Maxwell arms), cords are ties from a
-// node to a moving rigid point, and hooks are ties from a moving rigid point to the point of a net
-// triangle they caught.
+// node to a moving rigid point, and hooks are ties from a moving rigid point to the net (the
+// world's hooks: legs to the corners of the caught cell, hook_hold.h).
 //
 // Integration, per physics step h, in n sub-steps of h / n, all forces explicit (symplectic Euler):
 //   - the elastic backbone of every taut tie, cord and hook;
@@ -105,9 +105,9 @@ struct Cord {
   double mean_tension_n = 0.0;
 };
 
-// A hook: a pull-only tie from a rigid point (on the aircraft) to the point of a net triangle it
-// caught (barycentric weights on the triangle's nodes), so the net is held where it was caught
-// at any resolution.
+// A hook tie: a pull-only tie from a rigid point (on the aircraft) to a weighted point of the net
+// (weights on up to three nodes). The world's hooks hold the net by legs, four such ties of one
+// node each (hook_hold.h), which the integrator takes without the weighting.
 struct HookTie {
   std::array<std::uint32_t, 3> node{};
   std::array<double, 3> weight{};

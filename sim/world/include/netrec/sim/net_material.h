@@ -50,7 +50,8 @@ struct MaterialNet {
 };
 
 // The net hanging flat from top_left to top_right (top edge) and down by net.height_m, every node
-// at velocity v0, with a cord of wires.length_m on each top corner (rigid ends set by the caller).
+// at velocity v0, hung on its headrope (net.headrope: in the top ties, its mass on the top nodes),
+// with a cord of wires.length_m on each top corner (rigid ends set by the caller).
 // Node (ix, iy) = index ix + iy * nodes_across, (0, 0) top-left.
 MaterialNet make_material_net(const SimConfig& cfg, const Eigen::Vector3d& top_left, const Eigen::Vector3d& top_right,
                               const Eigen::Vector3d& v0);

@@ -90,11 +90,22 @@ struct CordMaterialConfig {
   double reversal_stiffness_ratio = 3.0;
 };
 
+// The rope the net is hung on along its top edge, between the two corners the wires carry (a net
+// is mounted on ropes: its edge twine alone would be the load path to the corners). Its stiffness
+// is its own, at any resolution, where the edge strip of twine lumped into the top ties is the
+// discretisation's (docs/SIMULATOR.md, "Material model", Convergence (k)). PE like the netting:
+// the twine's loss and knot friction. TOML: [net.headrope]. ea_n = 0: no headrope.
+struct HeadropeConfig {
+  double ea_n = 15000.0;                      // E*A of the rope (4 mm class PE, see docs)
+  double linear_density_kgpm = 0.0067;        // its mass per metre, part of the net's areal figure
+};
+
 struct NetConfig {
   NetModel model = NetModel::kSoft;
   double width_m = 5.0;                       // paper §V
   double height_m = 3.0;
-  double areal_density_kgpm2 = 0.045;         // paper §VI (polyethylene, 12 cm mesh): twine + knots
+  double areal_density_kgpm2 = 0.045;         // paper §VI (polyethylene, 12 cm mesh): the finished
+                                              // net, twine + knots + headrope
   int nodes_across = 11;                      // discretisation (width direction); refining it
   int nodes_down = 7;                         // converges (k = EA_strip / L_tie)
   // Aerodynamics of the mesh: drag on the normal relative air speed of each triangle.
@@ -103,6 +114,7 @@ struct NetConfig {
   double drag_coefficient = 0.01;             // per net area
   double linear_damping_nspm2 = 0.02;         // N s/m per m^2, small viscous air damping
   NetMaterialConfig material;
+  HeadropeConfig headrope;
 };
 
 struct WireConfig {

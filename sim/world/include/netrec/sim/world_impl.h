@@ -27,6 +27,7 @@
 #include "netrec/sim/sensors/gnss_model.h"
 #include "netrec/sim/sensors/load_cell_model.h"
 #include "netrec/sim/world.h"
+#include "netrec/sim/hook_hold.h"
 #include "netrec/sim/impact_model.h"
 #include "netrec/sim/mass_spring_net.h"
 #include "netrec/sim/net_material.h"
@@ -87,6 +88,7 @@ struct World::Impl {
   detail::MassSpringNet cloth;
   std::unique_ptr<btRigidBody> net_plate;
   detail::NetGeometry geom;
+  detail::NetGrid grid;                     // soft: the flat net's grid (the hooks' legs)
   std::uint32_t corner_node[2] = {0, 0};    // soft: node index of wire i's corner
   Vector3d plate_corner_local[2];           // rigid: corner in the plate frame
   double corner_mass_kg = 1.0;              // rigid: mass at the wire's net end (implicit cord force)
@@ -96,7 +98,8 @@ struct World::Impl {
     Vector3d local;
     bool engaged = false;
     bool broken = false;
-    int tie = -1;       // soft: its HookTie in the cloth (-1 = none)
+    int tie = -1;       // soft: its first leg in the cloth's hooks (-1 = none)
+    int tie_count = 0;  // and its legs, consecutive from there (hook_hold.h)
   };
   std::vector<Hook> hooks;
   std::unique_ptr<btFixedConstraint> plate_hook;

@@ -1,0 +1,50 @@
+// How a hook (or a snag point) holds the net it caught (docs/SIMULATOR.md, "Hooks, snags, catch
+// state", and Convergence (k)): by legs, one pull-only tie from the hook to each corner node of
+// the caught mesh cell, each as long as the twine between the caught point and that node along
+// the square mesh (|du| + |dv| in the flat net's material coordinates) plus the hook's gap at
+// engagement. A leg goes taut only when the twine would; it never binds the cell to the hook.
+// (Holding the caught point of the triangle by its barycentric weights bound the whole triangle
+// to the hook, as if that cell were a plate: a coarse net then held a patch of net up to a cell
+// beyond the outermost hook rigidly on the aircraft, and its snap was 11 % too stiff at 11x7.)
+// Pure math: grid, positions and material in, four HookTies out.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "netrec/sim/mass_spring_net.h"
+#include "netrec/sim/net_material.h"
+
+namespace netrec::sim::detail {
+
+// The flat net's grid: node (ix, iy) = index ix + iy * nodes_across sits at material coordinates
+// (ix * spacing_across_m, iy * spacing_down_m).
+struct NetGrid {
+  int nodes_across = 0, nodes_down = 0;
+  double spacing_across_m = 0, spacing_down_m = 0;
+};
+
+// The caught point: a triangle's nodes and the barycentric weights of the point the hook met.
+struct CaughtPoint {
+  std::array<std::uint32_t, 3> node{};
+  std::array<double, 3> weight{};
+};
+
+// The twine of a leg of rest length L: loading stiffness EA_twine / max(L, mesh_bar) (a leg
+// shorter than a bar is one bar of twine), with the twine's loss and knot friction.
+struct LegMaterial {
+  double twine_ea_n = 0;
+  double mesh_bar_m = 0;
+  Hysteresis hysteresis{};
+  MaxwellArms arms{};
+};
+
+// The four legs from the hook at hook_m (moving at hook_mps) to the corners of the cell holding
+// `caught`, each at rest max(twine + gap, its current length): no pull at engagement.
+std::array<HookTie, 4> hook_legs(const NetGrid& grid, const CaughtPoint& caught, const std::vector<Eigen::Vector3d>& x_m,
+                                 const Eigen::Vector3d& hook_m, const Eigen::Vector3d& hook_mps, const LegMaterial& material);
+
+}  // namespace netrec::sim::detail
