@@ -68,10 +68,10 @@ void World::Impl::update_hooks() {
                                          detail::hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio),
                                          cloth.tie_arms()};
       hk.engaged = true;
+      const auto legs = detail::hook_legs(grid, caught, cloth.x(), p, point_velocity(*aircraft, p), legs_of);
       hk.tie = static_cast<int>(cloth.hooks().size());
-      for (const HookTie& leg : detail::hook_legs(grid, caught, cloth.x(), p, point_velocity(*aircraft, p), legs_of))
-        cloth.add_hook(leg);
-      hk.tie_count = 4;
+      hk.tie_count = static_cast<int>(legs.size());
+      for (const HookTie& leg : legs) cloth.add_hook(leg);
     }
   }
   // Hook strength: the mean force the net put on the hook over the last step.
