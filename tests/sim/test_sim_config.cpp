@@ -169,6 +169,19 @@ TEST(SimConfig, HysteresisLossMustBeReachableByTheReversalStiffness) {
   EXPECT_EQ(error_of("[net.material]\nhysteresis_loss = 0.5\nreversal_stiffness_ratio = 2.5\n"), "");
 }
 
+TEST(SimConfig, HeadropeIsReadAndCannotOutweighTheNet) {
+  // [net.headrope]: read, 0 = none; its mass is part of the net's areal figure, so a rope heavier
+  // than the whole net is refused naming the key (5 m x 0.14 kg/m = 0.7 kg > 0.675 kg).
+  const SimConfig c = parse("[net.headrope]\nea_n = 0\nlinear_density_kgpm = 0.01\n");
+  EXPECT_EQ(c.net.headrope.ea_n, 0.0);
+  EXPECT_EQ(c.net.headrope.linear_density_kgpm, 0.01);
+  EXPECT_EQ(parse("").net.headrope.ea_n, 15000.0);
+  EXPECT_NE(error_of("[net.headrope]\nlinear_density_kgpm = 0.14\n").find("net.headrope.linear_density_kgpm: the headrope"),
+            std::string::npos);
+  EXPECT_NE(error_of("[net.headrope]\nea_n = -1\n").find("net.headrope.ea_n"), std::string::npos);
+  EXPECT_NE(error_of("[net.headrope]\nbreaking_n = 3000\n").find("net.headrope.breaking_n: unknown key"), std::string::npos);
+}
+
 TEST(SimConfig, WrongTypesAndRanges) {
   EXPECT_NE(error_of("[net]\nnodes_across = \"many\"\n").find("net.nodes_across: expected an integer"), std::string::npos);
   EXPECT_NE(error_of("[net]\nnodes_across = 2\n").find("net.nodes_across: 2 out of range"), std::string::npos);
