@@ -43,12 +43,11 @@ test::CatchMetrics fly(int nx, int ny, double rate_hz, double hysteresis_loss = 
 
 void expect_close(const test::CatchMetrics& a, const test::CatchMetrics& b, const char* what) {
   EXPECT_NEAR(b.net_impulse_ns, a.net_impulse_ns, 0.05 * a.net_impulse_ns) << what << " impulse";
-  // NOT ASSERTED: the net's reach before it goes taut. A hook holds the caught point of its
-  // triangle (barycentric weights), which binds the whole triangle to it, so the coarse net goes
-  // taut early: 11x7 after 3.054 m, 21x13 after 3.304 m (-7.6 %; docs/SIMULATOR.md
-  // "Convergence" (j), with the hook models tried against it). Nor in the step: one catch's
-  // reach is chaotic too (the sanitizer build's bits: 11x7 2.871 m at 1 kHz, 3.251 m at 2 kHz;
-  // release 3.054 / 3.114 m). Recorded.
+  // NOT ASSERTED: the net's reach before it goes taut. With the triangle hold of sessions 3-9 the
+  // coarse net went taut early (11x7 after 3.054 m, 21x13 after 3.304 m; docs/SIMULATOR.md
+  // "Convergence" (j)); with the legs (hook_hold.h) 3.235 / 3.334 m (-3.0 %). One catch's reach
+  // is chaotic too (the sanitizer build's bits gave 11x7 2.871 m at 1 kHz, 3.251 m at 2 kHz, when
+  // release read 3.054 / 3.114 m). Recorded.
   testing::Test::RecordProperty(std::string(what) + " reach ratio", std::to_string(b.taut_reach_m / a.taut_reach_m));
   // NOT ASSERTED (docs/SIMULATOR.md, "Convergence" (e), (i)): the whole run's peak of one catch.
   // With the snag points it is mostly the arrest's, and its distribution over seeds converges
