@@ -303,8 +303,7 @@ TEST(NetMaterial, HysteresisOfCordsAndHooksToo) {
       MassSpringNet net({Vector3d(kL, 0, 0)}, {kMass}, {});
       if (hook) {
         HookTie h;
-        h.node = {0, 0, 0};
-        h.weight = {1.0, 0.0, 0.0};
+        h.node = 0;
         h.rest_m = kL;
         h.k_npm = kK * hy.backbone_scale;
         h.knot = knot_for(hy, kK);
@@ -410,8 +409,7 @@ double driven_loss_factor(bool hook, const MaxwellArms& arms, double f_hz) {
   MassSpringNet net({Vector3d::Zero()}, {0.0}, {});  // massless: fixed
   if (hook) {
     HookTie h;
-    h.node = {0, 0, 0};
-    h.weight = {1.0, 0.0, 0.0};
+    h.node = 0;
     h.rest_m = kL;
     h.k_npm = kK;
     h.arms = arms;

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,16 +94,12 @@ Snap fly_into(HungNet n, const SimConfig& cfg, double h_s, double impact_down_m,
         continue;
       }
       if (first_s >= 0 && t - first_s > cfg.hooks.engage_window_s) continue;
-      const int face = nearest_face_within(n.geom, n.net.x(), p, cfg.hooks.engage_distance_m);
-      if (face < 0) continue;
+      const std::optional<CaughtPoint> caught = caught_point(n.geom, n.net.x(), p, cfg.hooks.engage_distance_m);
+      if (!caught) continue;
       if (first_s < 0) first_s = t;
       // As the world's hook (capture.cpp): legs to the caught cell's corners (hook_hold.h).
-      const auto& f = n.geom.faces[static_cast<std::size_t>(face)];
-      const CaughtPoint caught{{f[0], f[1], f[2]}, closest_point_weights(p, n.net.x()[f[0]], n.net.x()[f[1]], n.net.x()[f[2]])};
-      const NetGrid grid{cfg.net.nodes_across, cfg.net.nodes_down, cfg.net.width_m / (cfg.net.nodes_across - 1),
-                         cfg.net.height_m / (cfg.net.nodes_down - 1)};
       tie[i] = static_cast<int>(n.net.hooks().size());
-      for (const HookTie& leg : hook_legs(grid, caught, n.net.x(), p, v, LegMaterial{mat.twine_ea_n, mat.mesh_bar_m, {}, n.net.tie_arms()}))
+      for (const HookTie& leg : hook_legs(grid_of(cfg.net), *caught, n.net.x(), p, v, leg_material_of(mat, n.net.tie_arms())))
         n.net.add_hook(leg);
       ++out.hooks;
     }
@@ -203,12 +200,11 @@ TEST(HookHold, LegsAreTheTwineBetweenTheCaughtPointAndTheCellCorners) {
   const std::array<double, 4> twine{0.1 + 0.2, 0.4 + 0.2, 0.1 + 0.3, 0.4 + 0.3};
   for (int c = 0; c < 4; ++c) {
     const HookTie& leg = legs[static_cast<std::size_t>(c)];
-    EXPECT_EQ(leg.node[0], node[static_cast<std::size_t>(c)]);
-    EXPECT_DOUBLE_EQ(leg.weight[0], 1.0);
+    EXPECT_EQ(leg.node, node[static_cast<std::size_t>(c)]);
     EXPECT_NEAR(leg.rest_m, twine[static_cast<std::size_t>(c)] + 0.02, 1e-12) << "leg " << c;
     EXPECT_NEAR(leg.k_npm, 4250.0 / std::max(leg.rest_m, 0.12), 1e-9) << "leg " << c;
     // Slack where it caught: the straight line to the corner is shorter than the twine.
-    EXPECT_LT((x[leg.node[0]] - hook).norm(), leg.rest_m);
+    EXPECT_LT((x[leg.node] - hook).norm(), leg.rest_m);
   }
   // A net whose twine is already drawn straight: no leg may pull at engagement.
   std::vector<Vector3d> far = x;

@@ -12,6 +12,7 @@
 
 #include "catch_fixture.h"
 #include "catch_metrics.h"
+#include "netrec/sim/airframe_outline.h"
 #include "netrec/sim/world.h"
 
 #ifdef NETREC_SIM_HAVE_SCENE
@@ -401,7 +402,9 @@ TEST(SimWorld, SnagsHoldTheTrailingEdgeToo) {
   std::printf("21x13, snags: %d held, peak %.1f N at +%.2f s, climbs to %.2f m below; hooks only: %d held, %.1f N at +%.2f s, %.2f m\n",
               held.hooks_held, held.peak_tension_n, held.peak_after_hook_s, held.min_depth_m, free.hooks_held,
               free.peak_tension_n, free.peak_after_hook_s, free.min_depth_m);
-  EXPECT_EQ(held.hooks_held, static_cast<int>(with_snags.hooks.points_body_m.size()) + 11);
+  const std::size_t snags =
+      snag_points_body_m(planform_of(with_snags.aircraft), with_snags.hooks.snag_spacing_m, kHookStandoffM).size();
+  EXPECT_EQ(held.hooks_held, static_cast<int>(with_snags.hooks.points_body_m.size() + snags));
   EXPECT_EQ(free.hooks_held, static_cast<int>(hooks_only.hooks.points_body_m.size()));
   EXPECT_LT(held.min_depth_m, 1.5);
   EXPECT_LT(free.min_depth_m, 1.5);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -51,24 +52,19 @@ void World::Impl::update_hooks() {
       if (hk.engaged) continue;
       const Vector3d p = to_eigen(tr * to_bt(hk.local));
       if (!box.contains(p)) continue;
-      const int face = detail::nearest_face_within(geom, cloth.x(), p, reach);
-      if (face < 0) continue;
-      if (truth.first_hook_t_s < 0) {
-        record_impact_start();
-        truth.first_hook_t_s = t_now;
-      }
       // The hook holds the net where it caught it by legs to the caught cell's corners, each as
       // long as the twine between (hook_hold.h), at no less than its current length (no pull at
       // engagement; snapping the net onto the hook gave 450 N spikes in the experiments,
       // shared/notes/bullet-net.md). The caught twine's material: stiffness, loss, hysteresis.
-      const auto& f = geom.faces[static_cast<std::size_t>(face)];
-      detail::CaughtPoint caught{{f[0], f[1], f[2]}, detail::closest_point_weights(p, cloth.x()[f[0]], cloth.x()[f[1]], cloth.x()[f[2]])};
-      const auto& mat = cfg.net.material;
-      const detail::LegMaterial legs_of{mat.twine_ea_n, mat.mesh_bar_m,
-                                         detail::hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio),
-                                         cloth.tie_arms()};
+      const std::optional<detail::CaughtPoint> caught = detail::caught_point(geom, cloth.x(), p, reach);
+      if (!caught) continue;
+      if (truth.first_hook_t_s < 0) {
+        record_impact_start();
+        truth.first_hook_t_s = t_now;
+      }
+      const auto legs = detail::hook_legs(detail::grid_of(cfg.net), *caught, cloth.x(), p, point_velocity(*aircraft, p),
+                                          detail::leg_material_of(cfg.net.material, cloth.tie_arms()));
       hk.engaged = true;
-      const auto legs = detail::hook_legs(grid, caught, cloth.x(), p, point_velocity(*aircraft, p), legs_of);
       hk.tie = static_cast<int>(cloth.hooks().size());
       hk.tie_count = static_cast<int>(legs.size());
       for (const HookTie& leg : legs) cloth.add_hook(leg);

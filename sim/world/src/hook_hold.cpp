@@ -5,6 +5,10 @@
 
 namespace netrec::sim::detail {
 
+LegMaterial leg_material_of(const NetMaterialConfig& m, const MaxwellArms& twine_arms) {
+  return {m.twine_ea_n, m.mesh_bar_m, hysteresis_for_loss(m.hysteresis_loss, m.reversal_stiffness_ratio), twine_arms};
+}
+
 std::array<HookTie, 4> hook_legs(const NetGrid& g, const CaughtPoint& caught, const std::vector<Eigen::Vector3d>& x,
                                  const Eigen::Vector3d& hook_m, const Eigen::Vector3d& hook_mps, const LegMaterial& mat) {
   // The caught point in material coordinates, and its gap to the hook now.
@@ -26,8 +30,7 @@ std::array<HookTie, 4> hook_legs(const NetGrid& g, const CaughtPoint& caught, co
     const auto node = static_cast<std::uint32_t>(ix + iy * g.nodes_across);
     const double twine_m = std::abs(u_m - ix * g.spacing_across_m) + std::abs(v_m - iy * g.spacing_down_m);
     HookTie& leg = legs[static_cast<std::size_t>(c)];
-    leg.node = {node, node, node};
-    leg.weight = {1.0, 0.0, 0.0};
+    leg.node = node;
     leg.rest_m = std::max(twine_m + gap_m, (x[node] - hook_m).norm());
     const double k_load = mat.twine_ea_n / std::max(leg.rest_m, mat.mesh_bar_m);
     leg.k_npm = k_load * mat.hysteresis.backbone_scale;

@@ -90,14 +90,6 @@ double Knot::force_n(double k_npm, double e) {
   return f;
 }
 
-Vector3d MassSpringNet::hook_net_point(const HookTie& h) const {
-  return h.weight[0] * x_[h.node[0]] + h.weight[1] * x_[h.node[1]] + h.weight[2] * x_[h.node[2]];
-}
-
-Vector3d MassSpringNet::hook_net_velocity(const HookTie& h) const {
-  return h.weight[0] * v_[h.node[0]] + h.weight[1] * v_[h.node[1]] + h.weight[2] * v_[h.node[2]];
-}
-
 double MassSpringNet::omega_max_radps() const {
   if (omega_cache_ >= 0) return omega_cache_;
   // Gershgorin on M^-1/2 K M^-1/2 of the axial tie stiffness: row i <= sum_t k_t (w_i + sqrt(w_i w_j)).
@@ -112,13 +104,8 @@ double MassSpringNet::omega_max_radps() const {
     row[t.b] += k * (wb + cross);
   }
   for (const Cord& c : cords_) row[c.node] += (c.k_npm * c.arms.instantaneous_ratio() + c.knot.tangent_k_npm()) * w_[c.node];  // the rigid end does not move
-  for (const HookTie& h : hooks_) {
-    if (!h.active) continue;
-    double s = 0;
-    for (int j = 0; j < 3; ++j) s += h.weight[j] * std::sqrt(w_[h.node[j]]);
-    const double k = h.k_npm * h.arms.instantaneous_ratio() + h.knot.tangent_k_npm();
-    for (int j = 0; j < 3; ++j) row[h.node[j]] += k * h.weight[j] * std::sqrt(w_[h.node[j]]) * s;
-  }
+  for (const HookTie& h : hooks_)  // as a cord: the rigid end does not move
+    if (h.active) row[h.node] += (h.k_npm * h.arms.instantaneous_ratio() + h.knot.tangent_k_npm()) * w_[h.node];
   double lam = 0.0;
   for (double r : row) lam = std::max(lam, r);
   omega_cache_ = std::sqrt(lam);
@@ -290,35 +277,34 @@ void MassSpringNet::tie_forces_fused() {
 #endif
 }
 
+namespace {
+
+// A pull-only element from net node x_node to a rigid point moving on its line through the step
+// (a cord or a hook's leg): its force on the node, and its step means (weighted per sub-step).
+template <class Element>
+void pull_to_rigid_point(Element& el, const Vector3d& x_node, Vector3d& f_node, double t_in_step_s, double weight,
+                         const ArmStep& step) {
+  const Vector3d d = x_node - (el.point_m + el.point_mps * t_in_step_s);
+  const double len = d.norm();
+  const double tension = element_tension(el.k_npm, len - el.rest_m, el.knot, el.arm_state, step);
+  if (tension <= 0) return;
+  const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the node
+  f_node -= fu;
+  el.mean_force_n += weight * fu;
+  el.mean_tension_n += weight * tension;
+}
+
+}  // namespace
+
 void MassSpringNet::element_forces(double t_in_step_s, double weight) {
   tie_forces();
   for (std::size_t i = 0; i < cords_.size(); ++i) {
     Cord& c = cords_[i];
-    const Vector3d d = x_[c.node] - (c.point_m + c.point_mps * t_in_step_s);
-    const double len = d.norm();
-    const double tension = element_tension(c.k_npm, len - c.rest_m, c.knot, c.arm_state, cord_steps_[i]);
-    if (tension <= 0) continue;
-    const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the node
-    f_[c.node] -= fu;
-    c.mean_force_n += weight * fu;
-    c.mean_tension_n += weight * tension;
+    pull_to_rigid_point(c, x_[c.node], f_[c.node], t_in_step_s, weight, cord_steps_[i]);
   }
   for (std::size_t i = 0; i < hooks_.size(); ++i) {
     HookTie& h = hooks_[i];
-    if (!h.active) continue;
-    // A hook's leg holds one node (hook_hold.h): no weighted point to form or spread.
-    const bool one_node = h.weight[1] == 0.0 && h.weight[2] == 0.0 && h.weight[0] == 1.0;
-    const Vector3d d = (one_node ? x_[h.node[0]] : hook_net_point(h)) - (h.point_m + h.point_mps * t_in_step_s);
-    const double len = d.norm();
-    const double tension = element_tension(h.k_npm, len - h.rest_m, h.knot, h.arm_state, hook_steps_[i]);
-    if (tension <= 0) continue;
-    const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the net
-    if (one_node)
-      f_[h.node[0]] -= fu;
-    else
-      for (int j = 0; j < 3; ++j) f_[h.node[j]] -= h.weight[j] * fu;
-    h.mean_force_n += weight * fu;
-    h.mean_tension_n += weight * tension;
+    if (h.active) pull_to_rigid_point(h, x_[h.node], f_[h.node], t_in_step_s, weight, hook_steps_[i]);
   }
 }
 

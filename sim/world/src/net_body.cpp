@@ -26,7 +26,6 @@ void World::Impl::build_net(const Vector3d& top_left, const Vector3d& top_right,
     corner_node[0] = mn.corner_node[0];
     corner_node[1] = mn.corner_node[1];
     geom = detail::make_grid_geometry(nc.nodes_across, nc.nodes_down);
-    grid = {nc.nodes_across, nc.nodes_down, nc.width_m / (nc.nodes_across - 1), nc.height_m / (nc.nodes_down - 1)};
     detail::finish_geometry(geom, cloth.x());
     net_aero_force.assign(cloth.size(), Vector3d::Zero());
   } else {

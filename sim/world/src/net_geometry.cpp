@@ -6,6 +6,18 @@
 
 namespace netrec::sim::detail {
 
+NetGrid grid_of(const NetConfig& net) {
+  return {net.nodes_across, net.nodes_down, net.width_m / (net.nodes_across - 1), net.height_m / (net.nodes_down - 1)};
+}
+
+std::optional<CaughtPoint> caught_point(const NetGeometry& g, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& p,
+                                        double reach) {
+  const int face = nearest_face_within(g, x, p, reach);
+  if (face < 0) return std::nullopt;
+  const auto& f = g.faces[static_cast<std::size_t>(face)];
+  return CaughtPoint{{f[0], f[1], f[2]}, closest_point_weights(p, x[f[0]], x[f[1]], x[f[2]])};
+}
+
 NetGeometry make_grid_geometry(int nx, int ny) {
   NetGeometry g;
   auto id = [nx](int ix, int iy) { return static_cast<std::uint32_t>(ix + iy * nx); };

@@ -1,5 +1,7 @@
 #include "netrec/sim/net_material.h"
 
+#include "netrec/sim/net_geometry.h"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -102,7 +104,8 @@ MaterialNet make_material_net(const SimConfig& cfg, const Vector3d& top_left, co
   const auto& rope = nc.headrope;
   const auto& mat = nc.material;
   const int nx = nc.nodes_across, ny = nc.nodes_down;
-  const double dx = nc.width_m / (nx - 1), dy = nc.height_m / (ny - 1);
+  const NetGrid grid = grid_of(nc);
+  const double dx = grid.spacing_across_m, dy = grid.spacing_down_m;
   const MaxwellArms arms = maxwell_arms_for(mat.loss_factor, mat.loss_reference_hz, mat.loss_band_low_hz, mat.loss_band_high_hz);
   const Hysteresis hy = hysteresis_for_loss(mat.hysteresis_loss, mat.reversal_stiffness_ratio);
   const Vector3d down(0, 0, nc.height_m);

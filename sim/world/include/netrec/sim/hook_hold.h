@@ -6,7 +6,7 @@
 // (Holding the caught point of the triangle by its barycentric weights bound the whole triangle
 // to the hook, as if that cell were a plate: a coarse net then held a patch of net up to a cell
 // beyond the outermost hook rigidly on the aircraft, and its snap was 11 % too stiff at 11x7.)
-// Pure math: grid, positions and material in, four HookTies out.
+// Pure math: geometry, positions and material in, four HookTies out.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,22 +16,11 @@
 #include <vector>
 
 #include "netrec/sim/mass_spring_net.h"
+#include "netrec/sim/net_geometry.h"
 #include "netrec/sim/net_material.h"
+#include "netrec/sim/sim_config.h"
 
 namespace netrec::sim::detail {
-
-// The flat net's grid: node (ix, iy) = index ix + iy * nodes_across sits at material coordinates
-// (ix * spacing_across_m, iy * spacing_down_m).
-struct NetGrid {
-  int nodes_across = 0, nodes_down = 0;
-  double spacing_across_m = 0, spacing_down_m = 0;
-};
-
-// The caught point: a triangle's nodes and the barycentric weights of the point the hook met.
-struct CaughtPoint {
-  std::array<std::uint32_t, 3> node{};
-  std::array<double, 3> weight{};
-};
 
 // The twine of a leg of rest length L: loading stiffness EA_twine / max(L, mesh_bar) (a leg
 // shorter than a bar is one bar of twine), with the twine's loss and knot friction.
@@ -41,6 +30,8 @@ struct LegMaterial {
   Hysteresis hysteresis{};
   MaxwellArms arms{};
 };
+// The twine of [net.material], with the net's viscoelastic law (MassSpringNet::tie_arms).
+LegMaterial leg_material_of(const NetMaterialConfig& material, const MaxwellArms& twine_arms);
 
 // The four legs from the hook at hook_m (moving at hook_mps) to the corners of the cell holding
 // `caught`, each at rest max(twine + gap, its current length): no pull at engagement.

@@ -105,12 +105,11 @@ struct Cord {
   double mean_tension_n = 0.0;
 };
 
-// A hook tie: a pull-only tie from a rigid point (on the aircraft) to a weighted point of the net
-// (weights on up to three nodes). The world's hooks hold the net by legs, four such ties of one
-// node each (hook_hold.h), which the integrator takes without the weighting.
+// A hook tie: a pull-only tie from a rigid point (on the aircraft) to a node of the net; the
+// world's hooks hold the net by four, legs to the corners of the caught cell (hook_hold.h). The
+// same element as a Cord, but it can be released (a hook torn out).
 struct HookTie {
-  std::array<std::uint32_t, 3> node{};
-  std::array<double, 3> weight{};
+  std::uint32_t node = 0;
   double rest_m = 0.0;
   double k_npm = 0.0;
   Knot knot{};
@@ -150,10 +149,6 @@ class MassSpringNet {
     hooks_[i].active = false;
     omega_cache_ = -1.0;
   }
-  // The point of the net a hook holds (its weighted triangle point) and its velocity.
-  Eigen::Vector3d hook_net_point(const HookTie& h) const;
-  Eigen::Vector3d hook_net_velocity(const HookTie& h) const;
-
   // External force per node held over the step (aerodynamics), N.
   std::vector<Eigen::Vector3d>& external_force_n() { return f_ext_; }
 

@@ -6,9 +6,26 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "netrec/sim/sim_config.h"
+
 namespace netrec::sim::detail {
+
+// The flat net's grid: node (ix, iy) = index ix + iy * nodes_across sits at material coordinates
+// (ix * spacing_across_m, iy * spacing_down_m).
+struct NetGrid {
+  int nodes_across = 0, nodes_down = 0;
+  double spacing_across_m = 0, spacing_down_m = 0;
+};
+NetGrid grid_of(const NetConfig& net);
+
+// A caught point: a triangle's nodes and the barycentric weights of the point a hook met.
+struct CaughtPoint {
+  std::array<std::uint32_t, 3> node{};
+  std::array<double, 3> weight{};
+};
 
 struct NetGeometry {
   std::vector<std::array<std::uint32_t, 3>> faces;      // node indices
@@ -37,5 +54,9 @@ std::array<double, 3> closest_point_weights(const Eigen::Vector3d& p, const Eige
 // Index of the triangle nearest to p if within `reach`, else -1. Only faces around nodes within
 // max_edge + reach are tested.
 int nearest_face_within(const NetGeometry& g, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& p, double reach);
+
+// The hook test: the point of the triangle nearest to p, if one is within `reach`.
+std::optional<CaughtPoint> caught_point(const NetGeometry& g, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector3d& p,
+                                        double reach);
 
 }  // namespace netrec::sim::detail

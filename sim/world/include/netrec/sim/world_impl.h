@@ -88,7 +88,6 @@ struct World::Impl {
   detail::MassSpringNet cloth;
   std::unique_ptr<btRigidBody> net_plate;
   detail::NetGeometry geom;
-  detail::NetGrid grid;                     // soft: the flat net's grid (the hooks' legs)
   std::uint32_t corner_node[2] = {0, 0};    // soft: node index of wire i's corner
   Vector3d plate_corner_local[2];           // rigid: corner in the plate frame
   double corner_mass_kg = 1.0;              // rigid: mass at the wire's net end (implicit cord force)
