@@ -302,12 +302,8 @@ TEST(NetMaterial, HysteresisOfCordsAndHooksToo) {
     for (double step : {kH, 0.5 * kH}) {
       MassSpringNet net({Vector3d(kL, 0, 0)}, {kMass}, {});
       if (hook) {
-        HookTie h;
-        h.node = 0;
-        h.rest_m = kL;
-        h.k_npm = kK * hy.backbone_scale;
-        h.knot = knot_for(hy, kK);
-        net.add_hook(h);
+        const HookLeg leg{0, kL, kK * hy.backbone_scale, knot_for(hy, kK)};
+        net.add_hook(Vector3d::Zero(), Vector3d::Zero(), {&leg, 1});
       } else {
         net.add_cord(Cord{0, kL, kK * hy.backbone_scale, knot_for(hy, kK)});
       }
@@ -315,7 +311,7 @@ TEST(NetMaterial, HysteresisOfCordsAndHooksToo) {
       double peak_n = 0;
       for (int s = 0; s < static_cast<int>(0.2 / step); ++s) {
         net.advance(step, Vector3d::Zero());
-        peak_n = std::max(peak_n, hook ? net.hooks()[0].mean_tension_n : net.cords()[0].mean_tension_n);
+        peak_n = std::max(peak_n, hook ? net.leg_mean_tension_n(0, 0) : net.cords()[0].mean_tension_n);
       }
       const double v1_expect = kV0 * std::sqrt(1.0 - kPsi), peak_expect = kV0 * std::sqrt(kK * kMass);
       EXPECT_NEAR(-net.v()[0].x(), v1_expect, 0.02 * v1_expect) << (hook ? "hook" : "cord") << ", step " << step;
@@ -406,14 +402,11 @@ TEST(NetMaterial, ViscoelasticLossIsTheSameAtAnyResolution) {
 double driven_loss_factor(bool hook, const MaxwellArms& arms, double f_hz) {
   constexpr double kK = 4250.0, kL = 1.0, kAmp = 1e-3, kSamples = 400;
   const double e0 = kAmp * (2.0 + arms.instantaneous_ratio()), w = 2 * std::numbers::pi * f_hz, step = 1.0 / (kSamples * f_hz);
-  MassSpringNet net({Vector3d::Zero()}, {0.0}, {});  // massless: fixed
+  // Massless: fixed. A hook's leg is the net's twine: its law is the net's.
+  MassSpringNet net({Vector3d::Zero()}, {0.0}, {}, {}, hook ? arms : MaxwellArms{});
   if (hook) {
-    HookTie h;
-    h.node = 0;
-    h.rest_m = kL;
-    h.k_npm = kK;
-    h.arms = arms;
-    net.add_hook(h);
+    const HookLeg leg{0, kL, kK, Knot{}};
+    net.add_hook(Vector3d::Zero(), Vector3d::Zero(), {&leg, 1});
   } else {
     net.add_cord(Cord{0, kL, kK, Knot{}, arms});
   }
@@ -424,12 +417,15 @@ double driven_loss_factor(bool hook, const MaxwellArms& arms, double f_hz) {
   double in_phase = 0, quadrature = 0;
   for (int i = 0; i < warm + cycles; ++i) {
     const double x0 = -(kL + extension(i)), x1 = -(kL + extension(i + 1));
-    Vector3d& p = hook ? net.hook(0).point_m : net.cord(0).point_m;
-    Vector3d& v = hook ? net.hook(0).point_mps : net.cord(0).point_mps;
-    p = Vector3d(x0, 0, 0);
-    v = Vector3d((x1 - x0) / step, 0, 0);
+    const Vector3d p(x0, 0, 0), v((x1 - x0) / step, 0, 0);
+    if (hook) {
+      net.move_hook(0, p, v);
+    } else {
+      net.cord(0).point_m = p;
+      net.cord(0).point_mps = v;
+    }
     net.advance(step, Vector3d::Zero());  // one sub-step: the tension at the step's start
-    const double tension = hook ? net.hooks()[0].mean_tension_n : net.cords()[0].mean_tension_n;
+    const double tension = hook ? net.leg_mean_tension_n(0, 0) : net.cords()[0].mean_tension_n;
     if (i < warm) continue;
     in_phase += tension * std::sin(w * i * step);
     quadrature += tension * std::cos(w * i * step);

@@ -86,11 +86,7 @@ Snap fly_into(HungNet n, const SimConfig& cfg, double h_s, double impact_down_m,
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Vector3d p = x + points[i];
       if (tie[i] >= 0) {
-        for (int j = 0; j < 4; ++j) {
-          HookTie& leg = n.net.hook(static_cast<std::size_t>(tie[i] + j));
-          leg.point_m = p;
-          leg.point_mps = v;
-        }
+        n.net.move_hook(static_cast<std::size_t>(tie[i]), p, v);
         continue;
       }
       if (first_s >= 0 && t - first_s > cfg.hooks.engage_window_s) continue;
@@ -98,14 +94,12 @@ Snap fly_into(HungNet n, const SimConfig& cfg, double h_s, double impact_down_m,
       if (!caught) continue;
       if (first_s < 0) first_s = t;
       // As the world's hook (capture.cpp): legs to the caught cell's corners (hook_hold.h).
-      tie[i] = static_cast<int>(n.net.hooks().size());
-      for (const HookTie& leg : hook_legs(grid_of(cfg.net), *caught, n.net.x(), p, v, leg_material_of(mat, n.net.tie_arms())))
-        n.net.add_hook(leg);
+      tie[i] = static_cast<int>(n.net.add_hook(p, v, hook_legs(grid_of(cfg.net), *caught, n.net.x(), p, leg_material_of(mat))));
       ++out.hooks;
     }
     n.net.advance(h_s, Vector3d(0, 0, kG));
     Vector3d f = Vector3d::Zero();
-    for (const HookTie& ht : n.net.hooks()) f += ht.mean_force_n;
+    for (std::size_t h = 0; h < n.net.hook_count(); ++h) f += n.net.hook_mean_force_n(h);
     v += f / cfg.aircraft.mass_kg * h_s;  // weightless: it flies until caught
     x += v * h_s;
     const double sum = n.net.cords()[0].mean_tension_n + n.net.cords()[1].mean_tension_n;
@@ -193,13 +187,13 @@ TEST(HookHold, LegsAreTheTwineBetweenTheCaughtPointAndTheCellCorners) {
   // u = 0.5 + 0.5 w5, v = 0.5 + 0.5 w7 -> w5 = 0.2, w7 = 0.4, w4 = 0.4.
   const CaughtPoint caught{{4, 5, 7}, {0.4, 0.2, 0.4}};
   const Vector3d hook(-0.02, 0.6, 0.7);
-  const LegMaterial mat{4250.0, 0.12, {}, {}};
-  const auto legs = hook_legs(grid, caught, x, hook, Vector3d::Zero(), mat);
+  const LegMaterial mat{4250.0, 0.12, {}};
+  const auto legs = hook_legs(grid, caught, x, hook, mat);
   // Corners (1,1) (2,1) (1,2) (2,2) = nodes 4, 5, 7, 8; twine |du| + |dv| + the gap 0.02 m.
   const std::array<std::uint32_t, 4> node{4, 5, 7, 8};
   const std::array<double, 4> twine{0.1 + 0.2, 0.4 + 0.2, 0.1 + 0.3, 0.4 + 0.3};
   for (int c = 0; c < 4; ++c) {
-    const HookTie& leg = legs[static_cast<std::size_t>(c)];
+    const HookLeg& leg = legs[static_cast<std::size_t>(c)];
     EXPECT_EQ(leg.node, node[static_cast<std::size_t>(c)]);
     EXPECT_NEAR(leg.rest_m, twine[static_cast<std::size_t>(c)] + 0.02, 1e-12) << "leg " << c;
     EXPECT_NEAR(leg.k_npm, 4250.0 / std::max(leg.rest_m, 0.12), 1e-9) << "leg " << c;
@@ -209,14 +203,13 @@ TEST(HookHold, LegsAreTheTwineBetweenTheCaughtPointAndTheCellCorners) {
   // A net whose twine is already drawn straight: no leg may pull at engagement.
   std::vector<Vector3d> far = x;
   far[8] = Vector3d(0.0, 3.0, 3.0);
-  const auto drawn = hook_legs(grid, caught, far, hook, Vector3d::Zero(), mat);
+  const auto drawn = hook_legs(grid, caught, far, hook, mat);
   EXPECT_NEAR(drawn[3].rest_m, (far[8] - hook).norm(), 1e-12);
   // In the net: pulling the hook away 1 m, the nearest corner's leg carries k (stretch) at most.
   MassSpringNet net(x, std::vector<double>(9, 0.01), {});
-  for (const HookTie& leg : legs) net.add_hook(leg);
-  for (std::size_t i = 0; i < 4; ++i) net.hook(i).point_m = hook + Vector3d(-1.0, 0, 0);
+  net.add_hook(hook + Vector3d(-1.0, 0, 0), Vector3d::Zero(), legs);
   net.advance(1e-4, Vector3d::Zero());
   const double stretch = (x[4] - (hook + Vector3d(-1.0, 0, 0))).norm() - legs[0].rest_m;
-  EXPECT_GT(net.hooks()[0].mean_tension_n, 0.0);
-  EXPECT_LE(net.hooks()[0].mean_tension_n, legs[0].k_npm * stretch * (1 + 1e-9));
+  EXPECT_GT(net.leg_mean_tension_n(0, 0), 0.0);
+  EXPECT_LE(net.leg_mean_tension_n(0, 0), legs[0].k_npm * stretch * (1 + 1e-9));
 }

@@ -62,25 +62,20 @@ void World::Impl::update_hooks() {
         record_impact_start();
         truth.first_hook_t_s = t_now;
       }
-      const auto legs = detail::hook_legs(detail::grid_of(cfg.net), *caught, cloth.x(), p, point_velocity(*aircraft, p),
-                                          detail::leg_material_of(cfg.net.material, cloth.tie_arms()));
+      const auto legs = detail::hook_legs(detail::grid_of(cfg.net), *caught, cloth.x(), p, detail::leg_material_of(cfg.net.material));
       hk.engaged = true;
-      hk.tie = static_cast<int>(cloth.hooks().size());
-      hk.tie_count = static_cast<int>(legs.size());
-      for (const HookTie& leg : legs) cloth.add_hook(leg);
+      hk.cloth_hook = static_cast<int>(cloth.add_hook(p, point_velocity(*aircraft, p), legs));
     }
   }
   // Hook strength: the mean force the net put on the hook over the last step.
   if (cfg.hooks.break_force_n > 0) {
     for (auto& hk : hooks) {
-      if (hk.tie < 0) continue;
+      if (hk.cloth_hook < 0) continue;
       // The hook's pull: its legs' mean forces together.
-      Vector3d pull_n = Vector3d::Zero();
-      for (int j = 0; j < hk.tie_count; ++j) pull_n += cloth.hooks()[static_cast<std::size_t>(hk.tie + j)].mean_force_n;
-      if (pull_n.norm() > cfg.hooks.break_force_n) {
-        for (int j = 0; j < hk.tie_count; ++j) cloth.release_hook(static_cast<std::size_t>(hk.tie + j));
+      if (cloth.hook_mean_force_n(static_cast<std::size_t>(hk.cloth_hook)).norm() > cfg.hooks.break_force_n) {
+        cloth.release_hook(static_cast<std::size_t>(hk.cloth_hook));
         hk.broken = true;
-        hk.tie = -1;
+        hk.cloth_hook = -1;
       }
     }
   }

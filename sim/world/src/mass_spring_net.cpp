@@ -104,8 +104,11 @@ double MassSpringNet::omega_max_radps() const {
     row[t.b] += k * (wb + cross);
   }
   for (const Cord& c : cords_) row[c.node] += (c.k_npm * c.arms.instantaneous_ratio() + c.knot.tangent_k_npm()) * w_[c.node];  // the rigid end does not move
-  for (const HookTie& h : hooks_)  // as a cord: the rigid end does not move
-    if (h.active) row[h.node] += (h.k_npm * h.arms.instantaneous_ratio() + h.knot.tangent_k_npm()) * w_[h.node];
+  for (std::size_t h = 0; h < hook_count(); ++h) {  // as a cord: the rigid end does not move
+    if (!hook_active_[h]) continue;
+    for (std::size_t i = hook_first_leg_[h]; i < hook_first_leg_[h] + hook_leg_count_[h]; ++i)
+      row[leg_node_[i]] += (leg_k_npm_[i] * tie_arms_.instantaneous_ratio() + (leg_knots_.empty() ? 0.0 : leg_knots_[i].tangent_k_npm())) * w_[leg_node_[i]];
+  }
   double lam = 0.0;
   for (double r : row) lam = std::max(lam, r);
   omega_cache_ = std::sqrt(lam);
@@ -125,24 +128,32 @@ void MassSpringNet::prepare_arm_steps(double hs) {
   tie_step_ = ArmStep(tie_arms_, hs);
   cord_steps_.clear();
   for (const Cord& c : cords_) cord_steps_.emplace_back(c.arms, hs);
-  hook_steps_.clear();
-  for (const HookTie& h : hooks_) hook_steps_.emplace_back(h.arms, hs);
   arm_step_h_s_ = hs;
 }
 
-double MassSpringNet::advance_tie_arms(std::size_t i, double e) {
-  // ArmState::advance, term for term (the same bits).
-  const std::size_t nt = tie_stride_;
-  const double de = e - tie_arm_ext_m_[i];
-  tie_arm_ext_m_[i] = e;
+namespace {
+
+// The elements' arms in pairs (ties and legs): the two elements of a pair side by side, arm by
+// arm, so the fused passes load and store both lanes of an arm at once. Arm a of element i:
+inline std::size_t arm_index(std::size_t i, int a, int count) {
+  return (i / 2) * 2 * static_cast<std::size_t>(count) + 2 * static_cast<std::size_t>(a) + (i & 1);
+}
+
+// Moves element i's arms to extension e_m (ArmState::advance, term for term: the same bits);
+// returns their sum per unit k.
+double advance_arms(const ArmStep& s, double* arm_force_m, double& arm_ext_m, std::size_t i, double e_m) {
+  const double de = e_m - arm_ext_m;
+  arm_ext_m = e_m;
   double sum = 0.0;
-  for (int a = 0; a < tie_step_.count; ++a) {
-    double& q = tie_arm_force_m_[static_cast<std::size_t>(a) * nt + i];
-    q = tie_step_.decay[static_cast<std::size_t>(a)] * q + tie_step_.gain[static_cast<std::size_t>(a)] * de;
+  for (int a = 0; a < s.count; ++a) {
+    double& q = arm_force_m[arm_index(i, a, s.count)];
+    q = s.decay[static_cast<std::size_t>(a)] * q + s.gain[static_cast<std::size_t>(a)] * de;
     sum += q;
   }
   return sum;
 }
+
+}  // namespace
 
 void MassSpringNet::tie_forces_with_knots() {
   // The knots' state machine is per tie and branchy: one scalar pass (hysteresis is off by default).
@@ -153,7 +164,7 @@ void MassSpringNet::tie_forces_with_knots() {
     const double len = std::sqrt(d.squaredNorm()), e = len - t.rest_m;
     const double f_knot = tie_knots_[i].force_n(t.k_npm, e);
     if (arms && !tie_arms_started_) tie_arm_ext_m_[i] = std::max(e, 0.0);
-    const double q = arms ? advance_tie_arms(i, std::max(e, 0.0)) : 0.0;
+    const double q = arms ? advance_arms(tie_step_, tie_arm_force_m_.data(), tie_arm_ext_m_[i], i, std::max(e, 0.0)) : 0.0;
     if (e <= 0) continue;
     const double tension = std::max(0.0, t.k_npm * (e + q) + f_knot);
     const Vector3d fu = (tension / len) * d;
@@ -190,6 +201,53 @@ inline void scatter_tie(Vector3d& f_a_n, Vector3d& f_b_n, __m128d s_npm, __m128d
   _mm_storeu_pd(f_b_n.data(), _mm_sub_pd(_mm_loadu_pd(f_b_n.data()), fu_xy));
   _mm_store_sd(f_b_n.data() + 2, _mm_sub_sd(_mm_load_sd(f_b_n.data() + 2), fu_z));
 }
+
+// A pair's arms (arm_index: arm a of both at pair_arms_m + 2 a) moved by de_m (per lane) over one
+// sub-step; their sum per unit k, summed from 0 in arm order as ArmState::advance does.
+inline __m128d advance_arm_pair(const __m128d* decay, const __m128d* gain, int count, double* pair_arms_m, __m128d de_m) {
+  __m128d q_m = _mm_setzero_pd();
+  for (int a = 0; a < count; ++a) {
+    double* arm = pair_arms_m + 2 * a;
+    const __m128d arm_m = _mm_add_pd(_mm_mul_pd(decay[a], _mm_loadu_pd(arm)), _mm_mul_pd(gain[a], de_m));
+    _mm_storeu_pd(arm, arm_m);
+    q_m = _mm_add_pd(q_m, arm_m);
+  }
+  return q_m;
+}
+
+// Both lanes of d = x_b - x_a for the points (a0, b0) and (a1, b1): its x, y and z per lane, and
+// each lane's (x, y) pair and z for its scatter.
+struct PairDelta {
+  __m128d d0_xy, d0_z, d1_xy, d1_z, dx, dy, dz;
+};
+inline PairDelta pair_delta(const Vector3d& a0, const Vector3d& b0, const Vector3d& a1, const Vector3d& b1) {
+  PairDelta p;
+  p.d0_xy = _mm_sub_pd(_mm_loadu_pd(b0.data()), _mm_loadu_pd(a0.data()));
+  p.d0_z = _mm_sub_sd(_mm_load_sd(b0.data() + 2), _mm_load_sd(a0.data() + 2));
+  p.d1_xy = _mm_sub_pd(_mm_loadu_pd(b1.data()), _mm_loadu_pd(a1.data()));
+  p.d1_z = _mm_sub_sd(_mm_load_sd(b1.data() + 2), _mm_load_sd(a1.data() + 2));
+  p.dx = _mm_unpacklo_pd(p.d0_xy, p.d1_xy);
+  p.dy = _mm_unpackhi_pd(p.d0_xy, p.d1_xy);
+  p.dz = _mm_unpacklo_pd(p.d0_z, p.d1_z);
+  return p;
+}
+
+// A leg's pull, as the scalar loop has it: f_node -= fu, mean_force += weight fu, mean_tension +=
+// weight T, with fu = s d (s in both lanes, weighted_n = weight T in lane 0).
+inline void pull_leg(Vector3d& f_node_n, Vector3d& mean_force_n, double& mean_tension_n, __m128d s_npm, __m128d d_xy_m,
+                     __m128d d_z_m, __m128d weight, __m128d weighted_n) {
+  const __m128d fu_xy = _mm_mul_pd(s_npm, d_xy_m), fu_z = _mm_mul_sd(s_npm, d_z_m);
+  _mm_storeu_pd(f_node_n.data(), _mm_sub_pd(_mm_loadu_pd(f_node_n.data()), fu_xy));
+  _mm_store_sd(f_node_n.data() + 2, _mm_sub_sd(_mm_load_sd(f_node_n.data() + 2), fu_z));
+  _mm_storeu_pd(mean_force_n.data(), _mm_add_pd(_mm_loadu_pd(mean_force_n.data()), _mm_mul_pd(weight, fu_xy)));
+  _mm_store_sd(mean_force_n.data() + 2, _mm_add_sd(_mm_load_sd(mean_force_n.data() + 2), _mm_mul_sd(weight, fu_z)));
+  _mm_store_sd(&mean_tension_n, _mm_add_sd(_mm_load_sd(&mean_tension_n), weighted_n));
+}
+
+// |d|^2 summed as Eigen's Vector3d::squaredNorm does it: (x^2 + y^2) + z^2.
+inline __m128d squared_norm(const PairDelta& p) {
+  return _mm_add_pd(_mm_add_pd(_mm_mul_pd(p.dx, p.dx), _mm_mul_pd(p.dy, p.dy)), _mm_mul_pd(p.dz, p.dz));
+}
 #endif
 
 }  // namespace
@@ -218,14 +276,8 @@ void MassSpringNet::tie_forces_fused() {
   }
   const __m128d zero = _mm_setzero_pd();
   for (std::size_t i = 0; i < stride; i += 2) {
-    const Vector3d &a0 = x[node_a[i]], &b0 = x[node_b[i]], &a1 = x[node_a[i + 1]], &b1 = x[node_b[i + 1]];
-    const __m128d d0_xy = _mm_sub_pd(_mm_loadu_pd(b0.data()), _mm_loadu_pd(a0.data()));
-    const __m128d d0_z = _mm_sub_sd(_mm_load_sd(b0.data() + 2), _mm_load_sd(a0.data() + 2));
-    const __m128d d1_xy = _mm_sub_pd(_mm_loadu_pd(b1.data()), _mm_loadu_pd(a1.data()));
-    const __m128d d1_z = _mm_sub_sd(_mm_load_sd(b1.data() + 2), _mm_load_sd(a1.data() + 2));
-    const __m128d dx = _mm_unpacklo_pd(d0_xy, d1_xy), dy = _mm_unpackhi_pd(d0_xy, d1_xy), dz = _mm_unpacklo_pd(d0_z, d1_z);
-    // |d|^2 summed as Eigen's Vector3d::squaredNorm does it: (x^2 + y^2) + z^2.
-    const __m128d len2_m2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    const PairDelta d = pair_delta(x[node_a[i]], x[node_b[i]], x[node_a[i + 1]], x[node_b[i + 1]]);
+    const __m128d len2_m2 = squared_norm(d);
     const __m128d len_m = _mm_sqrt_pd(len2_m2), rest = _mm_loadu_pd(rest_m + i);
     const __m128d e_m = _mm_sub_pd(len_m, rest);
     __m128d stretch_m = e_m;  // e + q
@@ -233,14 +285,7 @@ void MassSpringNet::tie_forces_fused() {
       const __m128d ep_m = max_pd(e_m, zero);  // e = len - rest is never -0 (x - x is +0)
       const __m128d de_m = _mm_sub_pd(ep_m, started ? _mm_loadu_pd(arm_ext_m + i) : ep_m);
       _mm_storeu_pd(arm_ext_m + i, ep_m);
-      __m128d q_m = zero;
-      for (int a = 0; a < arm_count; ++a) {
-        double* arm = arm_force_m + static_cast<std::size_t>(a) * stride + i;
-        const __m128d arm_m = _mm_add_pd(_mm_mul_pd(decay[a], _mm_loadu_pd(arm)), _mm_mul_pd(gain[a], de_m));
-        _mm_storeu_pd(arm, arm_m);
-        q_m = _mm_add_pd(q_m, arm_m);
-      }
-      stretch_m = _mm_add_pd(e_m, q_m);
+      stretch_m = _mm_add_pd(e_m, advance_arm_pair(decay, gain, arm_count, arm_force_m + i * static_cast<std::size_t>(arm_count), de_m));
     }
     // Tension per metre of d; 0 unless e > 0. (A padding tie, node 0 to itself, divides 0 by 0
     // here and is masked like any slack tie.)
@@ -249,8 +294,8 @@ void MassSpringNet::tie_forces_fused() {
     // The scalar loop skipped a tie with e <= 0 and, without arms, one with len2 <= rest^2.
     int taut = _mm_movemask_pd(_mm_cmpnle_pd(e_m, zero));
     if constexpr (!kArms) taut &= _mm_movemask_pd(_mm_cmpnle_pd(len2_m2, _mm_mul_pd(rest, rest)));
-    if (taut & 1) scatter_tie(f[node_a[i]], f[node_b[i]], _mm_unpacklo_pd(s_npm, s_npm), d0_xy, d0_z);
-    if (taut & 2) scatter_tie(f[node_a[i + 1]], f[node_b[i + 1]], _mm_unpackhi_pd(s_npm, s_npm), d1_xy, d1_z);
+    if (taut & 1) scatter_tie(f[node_a[i]], f[node_b[i]], _mm_unpacklo_pd(s_npm, s_npm), d.d0_xy, d.d0_z);
+    if (taut & 2) scatter_tie(f[node_a[i + 1]], f[node_b[i + 1]], _mm_unpackhi_pd(s_npm, s_npm), d.d1_xy, d.d1_z);
   }
 #else
   // The same operations one tie at a time.
@@ -263,7 +308,7 @@ void MassSpringNet::tie_forces_fused() {
       arm_ext_m[i] = ep;
       double q = 0.0;
       for (int a = 0; a < arm_count; ++a) {
-        double& arm = arm_force_m[static_cast<std::size_t>(a) * stride + i];
+        double& arm = arm_force_m[arm_index(i, a, arm_count)];
         arm = tie_step_.decay[static_cast<std::size_t>(a)] * arm + tie_step_.gain[static_cast<std::size_t>(a)] * de;
         q += arm;
       }
@@ -279,33 +324,174 @@ void MassSpringNet::tie_forces_fused() {
 
 namespace {
 
-// A pull-only element from net node x_node to a rigid point moving on its line through the step
-// (a cord or a hook's leg): its force on the node, and its step means (weighted per sub-step).
-template <class Element>
-void pull_to_rigid_point(Element& el, const Vector3d& x_node, Vector3d& f_node, double t_in_step_s, double weight,
-                         const ArmStep& step) {
-  const Vector3d d = x_node - (el.point_m + el.point_mps * t_in_step_s);
+// A cord, a pull-only element from net node x_node to a rigid point moving on its line through
+// the step: its force on the node, and its step means (weighted per sub-step).
+void pull_cord(Cord& c, const Vector3d& x_node, Vector3d& f_node, double t_in_step_s, double weight, const ArmStep& step) {
+  const Vector3d d = x_node - (c.point_m + c.point_mps * t_in_step_s);
   const double len = d.norm();
-  const double tension = element_tension(el.k_npm, len - el.rest_m, el.knot, el.arm_state, step);
+  const double tension = element_tension(c.k_npm, len - c.rest_m, c.knot, c.arm_state, step);
   if (tension <= 0) return;
   const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the node
   f_node -= fu;
-  el.mean_force_n += weight * fu;
-  el.mean_tension_n += weight * tension;
+  c.mean_force_n += weight * fu;
+  c.mean_tension_n += weight * tension;
 }
 
 }  // namespace
+
+std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& point_mps, std::span<const HookLeg> legs) {
+  const std::size_t hook = hook_count();
+  hook_point_m_.push_back(point_m);
+  hook_point_mps_.push_back(point_mps);
+  hook_point_now_m_.push_back(point_m);
+  hook_first_leg_.push_back(static_cast<std::uint32_t>(leg_count_));
+  hook_leg_count_.push_back(static_cast<std::uint32_t>(legs.size()));
+  hook_active_.push_back(1);
+  // The knots: none until a leg has friction, then one per slot.
+  const bool knots = !leg_knots_.empty() ||
+                     std::any_of(legs.begin(), legs.end(), [](const HookLeg& l) { return l.knot.friction_ratio > 0; });
+  if (knots) leg_knots_.resize(leg_node_.size(), Knot{});
+  const int arm_count = tie_arms_.count;
+  for (const HookLeg& leg : legs) {
+    const std::size_t i = leg_count_++;
+    if (i == leg_node_.size()) {  // a new pair: this leg and a padding leg (k = 0 never pulls)
+      leg_node_.resize(i + 2, 0);
+      leg_hook_.resize(i + 2, 0);
+      leg_rest_m_.resize(i + 2, 1.0);
+      leg_k_npm_.resize(i + 2, 0.0);
+      leg_arm_force_m_.resize((i + 2) * static_cast<std::size_t>(arm_count), 0.0);
+      leg_arm_ext_m_.resize(i + 2, 0.0);
+      leg_mean_force_n_.resize(i + 2, Vector3d::Zero());
+      leg_mean_tension_n_.resize(i + 2, 0.0);
+      if (knots) leg_knots_.resize(i + 2, Knot{});
+    }
+    leg_node_[i] = leg.node;
+    leg_hook_[i] = static_cast<std::uint32_t>(hook);
+    leg_rest_m_[i] = leg.rest_m;
+    leg_k_npm_[i] = leg.k_npm;
+    for (int a = 0; a < arm_count; ++a) leg_arm_force_m_[arm_index(i, a, arm_count)] = 0.0;  // the padding's
+    if (knots) leg_knots_[i] = leg.knot;
+  }
+  omega_cache_ = -1.0;
+  return hook;
+}
+
+void MassSpringNet::move_hook(std::size_t hook, const Vector3d& point_m, const Vector3d& point_mps) {
+  hook_point_m_[hook] = point_m;
+  hook_point_mps_[hook] = point_mps;
+}
+
+void MassSpringNet::release_hook(std::size_t hook) {
+  hook_active_[hook] = 0;
+  for (std::size_t i = hook_first_leg_[hook]; i < hook_first_leg_[hook] + hook_leg_count_[hook]; ++i) leg_k_npm_[i] = 0.0;
+  omega_cache_ = -1.0;
+}
+
+Vector3d MassSpringNet::hook_mean_force_n(std::size_t hook) const {
+  Vector3d f = Vector3d::Zero();
+  for (std::size_t i = hook_first_leg_[hook]; i < hook_first_leg_[hook] + hook_leg_count_[hook]; ++i) f += leg_mean_force_n_[i];
+  return f;
+}
+
+double MassSpringNet::leg_mean_tension_n(std::size_t hook, std::size_t leg) const {
+  return leg_mean_tension_n_[hook_first_leg_[hook] + leg];
+}
+
+void MassSpringNet::start_new_legs() {
+  // A leg's arms start relaxed at its extension where it is first advanced (as an ArmState's).
+  for (std::size_t i = legs_started_; i < leg_count_; ++i) {
+    const Vector3d d = x_[leg_node_[i]] - hook_point_now_m_[leg_hook_[i]];
+    leg_arm_ext_m_[i] = std::max(std::sqrt(d.squaredNorm()) - leg_rest_m_[i], 0.0);
+  }
+  legs_started_ = leg_count_;
+}
+
+void MassSpringNet::leg_forces(double t_in_step_s, double weight) {
+  if (leg_count_ == 0) return;
+  for (std::size_t h = 0; h < hook_count(); ++h) hook_point_now_m_[h] = hook_point_m_[h] + hook_point_mps_[h] * t_in_step_s;
+  if (legs_started_ < leg_count_) start_new_legs();
+  if (!leg_knots_.empty()) return leg_forces_with_knots(weight);
+  leg_forces_fused(weight);
+}
+
+void MassSpringNet::leg_forces_with_knots(double weight) {
+  // As tie_forces_with_knots: the knots' state machine per leg, one scalar pass.
+  for (std::size_t i = 0; i < leg_count_; ++i) {
+    const Vector3d d = x_[leg_node_[i]] - hook_point_now_m_[leg_hook_[i]];
+    const double len = d.norm(), e = len - leg_rest_m_[i];
+    const double f_knot = leg_knots_[i].force_n(leg_k_npm_[i], e);  // a slack leg's knots follow it
+    const double q = advance_arms(tie_step_, leg_arm_force_m_.data(), leg_arm_ext_m_[i], i, std::max(e, 0.0));
+    const double tension = e > 0 ? std::max(0.0, leg_k_npm_[i] * (e + q) + f_knot) : 0.0;
+    if (tension <= 0) continue;
+    const Vector3d fu = (tension / len) * d;  // on the rigid point, toward the node
+    f_[leg_node_[i]] -= fu;
+    leg_mean_force_n_[i] += weight * fu;
+    leg_mean_tension_n_[i] += weight * tension;
+  }
+}
+
+void MassSpringNet::leg_forces_fused(double weight) {
+  // The ties' fused pass for an element from a rigid point (a = the hook's point now) to a node
+  // (b): d = x_node - p, the twine's arms, T = max(0, k (e + q) + 0) while e > 0, and
+  // f_node -= (T / L) d with the step means, in leg order.
+  const Vector3d* x = x_.data();
+  const Vector3d* p = hook_point_now_m_.data();
+  Vector3d* f = f_.data();
+  const std::uint32_t *node = leg_node_.data(), *hook = leg_hook_.data();
+  const double *rest_m = leg_rest_m_.data(), *k_npm = leg_k_npm_.data();
+  double *arm_force_m = leg_arm_force_m_.data(), *arm_ext_m = leg_arm_ext_m_.data();
+  Vector3d* mean_force_n = leg_mean_force_n_.data();
+  double* mean_tension_n = leg_mean_tension_n_.data();
+  const int arm_count = tie_step_.count;
+  const std::size_t slots = leg_node_.size();
+#if defined(__SSE2__)
+  __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
+  for (int a = 0; a < arm_count; ++a) {
+    decay[a] = _mm_set1_pd(tie_step_.decay[static_cast<std::size_t>(a)]);
+    gain[a] = _mm_set1_pd(tie_step_.gain[static_cast<std::size_t>(a)]);
+  }
+  const __m128d zero = _mm_setzero_pd(), weight_2 = _mm_set1_pd(weight);
+  for (std::size_t i = 0; i < slots; i += 2) {
+    const PairDelta d = pair_delta(p[hook[i]], x[node[i]], p[hook[i + 1]], x[node[i + 1]]);
+    const __m128d len_m = _mm_sqrt_pd(squared_norm(d)), e_m = _mm_sub_pd(len_m, _mm_loadu_pd(rest_m + i));
+    const __m128d ep_m = max_pd(e_m, zero);
+    const __m128d de_m = _mm_sub_pd(ep_m, _mm_loadu_pd(arm_ext_m + i));
+    _mm_storeu_pd(arm_ext_m + i, ep_m);
+    const __m128d q_m = advance_arm_pair(decay, gain, arm_count, arm_force_m + i * static_cast<std::size_t>(arm_count), de_m);
+    const __m128d tension_n = max_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(k_npm + i), _mm_add_pd(e_m, q_m)), zero), zero);
+    // The scalar loop pulled while e > 0 and T > 0 (a released leg and the padding have k = 0).
+    const int pulls = _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(e_m, zero), _mm_cmpgt_pd(tension_n, zero)));
+    if (pulls == 0) continue;
+    const __m128d s_npm = _mm_div_pd(tension_n, len_m), weighted_n = _mm_mul_pd(weight_2, tension_n);
+    if (pulls & 1)
+      pull_leg(f[node[i]], mean_force_n[i], mean_tension_n[i], _mm_unpacklo_pd(s_npm, s_npm), d.d0_xy, d.d0_z, weight_2, weighted_n);
+    if (pulls & 2)
+      pull_leg(f[node[i + 1]], mean_force_n[i + 1], mean_tension_n[i + 1], _mm_unpackhi_pd(s_npm, s_npm), d.d1_xy, d.d1_z,
+               weight_2, _mm_unpackhi_pd(weighted_n, weighted_n));
+  }
+#else
+  // The same operations one leg at a time.
+  for (std::size_t i = 0; i < slots; ++i) {
+    const Vector3d d = x[node[i]] - p[hook[i]];
+    const double len = std::sqrt(d.squaredNorm()), e = len - rest_m[i];
+    const double q = advance_arms(tie_step_, arm_force_m, arm_ext_m[i], i, std::max(e, 0.0));
+    const double tension = std::max(k_npm[i] * (e + q) + 0.0, 0.0);
+    if (e <= 0 || tension <= 0) continue;
+    const Vector3d fu = (tension / len) * d;
+    f[node[i]] -= fu;
+    mean_force_n[i] += weight * fu;
+    mean_tension_n[i] += weight * tension;
+  }
+#endif
+}
 
 void MassSpringNet::element_forces(double t_in_step_s, double weight) {
   tie_forces();
   for (std::size_t i = 0; i < cords_.size(); ++i) {
     Cord& c = cords_[i];
-    pull_to_rigid_point(c, x_[c.node], f_[c.node], t_in_step_s, weight, cord_steps_[i]);
+    pull_cord(c, x_[c.node], f_[c.node], t_in_step_s, weight, cord_steps_[i]);
   }
-  for (std::size_t i = 0; i < hooks_.size(); ++i) {
-    HookTie& h = hooks_[i];
-    if (h.active) pull_to_rigid_point(h, x_[h.node], f_[h.node], t_in_step_s, weight, hook_steps_[i]);
-  }
+  leg_forces(t_in_step_s, weight);
 }
 
 void MassSpringNet::advance(double h_s, const Vector3d& g) {
@@ -317,10 +503,8 @@ void MassSpringNet::advance(double h_s, const Vector3d& g) {
     c.mean_force_n.setZero();
     c.mean_tension_n = 0.0;
   }
-  for (HookTie& h : hooks_) {
-    h.mean_force_n.setZero();
-    h.mean_tension_n = 0.0;
-  }
+  std::fill(leg_mean_force_n_.begin(), leg_mean_force_n_.end(), Vector3d::Zero());
+  std::fill(leg_mean_tension_n_.begin(), leg_mean_tension_n_.end(), 0.0);
   const Vector3d g_hs_mps = hs * g;
   f_ = f_ext_;
   for (int s = 0; s < n; ++s) {
@@ -343,13 +527,13 @@ void MassSpringNet::advance(double h_s, const Vector3d& g) {
 void MassSpringNet::boost(const Vector3d& dv) {
   for (auto& v : v_) v -= dv;
   for (Cord& c : cords_) c.point_mps -= dv;
-  for (HookTie& h : hooks_) h.point_mps -= dv;
+  for (auto& v : hook_point_mps_) v -= dv;
 }
 
 void MassSpringNet::shift(const Vector3d& dx) {
   for (auto& x : x_) x -= dx;
   for (Cord& c : cords_) c.point_m -= dx;
-  for (HookTie& h : hooks_) h.point_m -= dx;
+  for (auto& p : hook_point_m_) p -= dx;
 }
 
 }  // namespace netrec::sim::detail

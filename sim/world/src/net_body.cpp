@@ -58,14 +58,9 @@ void World::Impl::couple_net() {
     c.point_mps = point_velocity(*mr[i].body, c.point_m);
   }
   for (const Hook& hk : hooks) {
-    if (hk.tie < 0) continue;
+    if (hk.cloth_hook < 0) continue;
     const Vector3d p = to_eigen(aircraft->getCenterOfMassTransform() * to_bt(hk.local));
-    const Vector3d p_mps = point_velocity(*aircraft, p);
-    for (int j = 0; j < hk.tie_count; ++j) {
-      HookTie& leg = cloth.hook(static_cast<std::size_t>(hk.tie + j));
-      leg.point_m = p;
-      leg.point_mps = p_mps;
-    }
+    cloth.move_hook(static_cast<std::size_t>(hk.cloth_hook), p, point_velocity(*aircraft, p));
   }
   cloth.external_force_n() = net_aero_force;
   cloth.advance(h, Vector3d(0, 0, cfg.world.gravity_mps2));
@@ -75,11 +70,9 @@ void World::Impl::couple_net() {
     b.applyForce(to_bt(c.mean_force_n), to_bt(c.point_m) - b.getCenterOfMassPosition());
   }
   for (const Hook& hk : hooks) {
-    if (hk.tie < 0) continue;
-    for (int j = 0; j < hk.tie_count; ++j) {
-      const HookTie& leg = cloth.hooks()[static_cast<std::size_t>(hk.tie + j)];
-      aircraft->applyForce(to_bt(leg.mean_force_n), to_bt(leg.point_m) - aircraft->getCenterOfMassPosition());
-    }
+    if (hk.cloth_hook < 0) continue;
+    const auto i = static_cast<std::size_t>(hk.cloth_hook);
+    aircraft->applyForce(to_bt(cloth.hook_mean_force_n(i)), to_bt(cloth.hook_point_m(i)) - aircraft->getCenterOfMassPosition());
   }
 }
 

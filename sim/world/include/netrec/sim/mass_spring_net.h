@@ -25,6 +25,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace netrec::sim::detail {
@@ -105,21 +106,15 @@ struct Cord {
   double mean_tension_n = 0.0;
 };
 
-// A hook tie: a pull-only tie from a rigid point (on the aircraft) to a node of the net; the
-// world's hooks hold the net by four, legs to the corners of the caught cell (hook_hold.h). The
-// same element as a Cord, but it can be released (a hook torn out).
-struct HookTie {
+// A leg of a hook: a pull-only element of the net's own twine from a rigid point on the aircraft
+// (the hook) to a node of the net; the world's hooks hold the net by four, to the corners of the
+// caught cell (hook_hold.h). Its viscoelasticity is the twine's (MassSpringNet::tie_arms), each leg
+// with its own arm state; its knot (hysteresis) its own.
+struct HookLeg {
   std::uint32_t node = 0;
   double rest_m = 0.0;
   double k_npm = 0.0;
   Knot knot{};
-  MaxwellArms arms{};
-  ArmState arm_state{};
-  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d point_mps = Eigen::Vector3d::Zero();
-  bool active = true;
-  Eigen::Vector3d mean_force_n = Eigen::Vector3d::Zero();  // on the rigid point, last advance()
-  double mean_tension_n = 0.0;
 };
 
 class MassSpringNet {
@@ -137,18 +132,18 @@ class MassSpringNet {
   }
   Cord& cord(std::size_t i) { return cords_[i]; }  // to move its rigid end each step
   const std::vector<Cord>& cords() const { return cords_; }
-  std::size_t add_hook(const HookTie& h) {
-    hooks_.push_back(h);
-    omega_cache_ = -1.0;
-    arm_step_h_s_ = -1.0;
-    return hooks_.size() - 1;
-  }
-  HookTie& hook(std::size_t i) { return hooks_[i]; }  // to move its rigid end each step
-  const std::vector<HookTie>& hooks() const { return hooks_; }
-  void release_hook(std::size_t i) {
-    hooks_[i].active = false;
-    omega_cache_ = -1.0;
-  }
+  // A hook at point_m, moving at point_mps during the next step, holding the net by `legs`; its
+  // index. The legs' arms start relaxed at their extension in the next advance().
+  std::size_t add_hook(const Eigen::Vector3d& point_m, const Eigen::Vector3d& point_mps, std::span<const HookLeg> legs);
+  // Its rigid point's position at the start of the next step and its velocity during it.
+  void move_hook(std::size_t hook, const Eigen::Vector3d& point_m, const Eigen::Vector3d& point_mps);
+  void release_hook(std::size_t hook);  // torn out: its legs pull no more
+  std::size_t hook_count() const { return hook_point_m_.size(); }
+  const Eigen::Vector3d& hook_point_m(std::size_t hook) const { return hook_point_m_[hook]; }
+  // Outputs of the last advance(): the mean force the hook's legs put on its rigid point (toward
+  // the net), and leg j's mean tension.
+  Eigen::Vector3d hook_mean_force_n(std::size_t hook) const;
+  double leg_mean_tension_n(std::size_t hook, std::size_t leg) const;
   // External force per node held over the step (aerodynamics), N.
   std::vector<Eigen::Vector3d>& external_force_n() { return f_ext_; }
 
@@ -182,8 +177,11 @@ class MassSpringNet {
   template <bool kArms>
   void tie_forces_fused();
   void tie_forces_with_knots();
-  // Moves tie i's arms to extension e_m (ArmState::advance on the structure of arrays below).
-  double advance_tie_arms(std::size_t i, double e_m);
+  // The hooks' legs, after the cords (so every node sums its forces in the order it always did).
+  void leg_forces(double t_in_step_s, double weight);
+  void leg_forces_fused(double weight);
+  void leg_forces_with_knots(double weight);
+  void start_new_legs();
   void prepare_arm_steps(double h_sub_s);
 
   std::vector<Eigen::Vector3d> x_, v_, f_, f_ext_;
@@ -194,19 +192,33 @@ class MassSpringNet {
   // The ties as structure of arrays, padded to an even count so that tie_forces() takes them two
   // at a time in one fused SSE2 pass (80 % of a fine net's time is there): their nodes, rest
   // lengths and backbone stiffnesses (a padding tie joins node 0 to itself with rest 1 m, so it is
-  // always slack and never scatters), arm a of tie i at [a * tie_stride_ + i], the extension each
-  // tie's arms last moved to, and whether they have started (all ties start at the first
-  // tie_forces(): each call moves every tie's arms).
+  // always slack and never scatters), their arms (ArmBlocks below), the extension each tie's arms
+  // last moved to, and whether they have started (all ties start at the first tie_forces(): each
+  // call moves every tie's arms).
   std::size_t tie_stride_ = 0;                 // ties_.size() rounded up to even
   std::vector<std::uint32_t> tie_a_, tie_b_;
   std::vector<double> tie_rest_m_, tie_k_npm_;
   std::vector<double> tie_arm_force_m_, tie_arm_ext_m_;
   bool tie_arms_started_ = false;
   ArmStep tie_step_;                           // the laws at the sub-step prepared last
-  std::vector<ArmStep> cord_steps_, hook_steps_;
+  std::vector<ArmStep> cord_steps_;
   double arm_step_h_s_ = -1.0;
   std::vector<Cord> cords_;
-  std::vector<HookTie> hooks_;
+  // The hooks: rigid points, each with its legs consecutive in the legs' arrays from its first.
+  std::vector<Eigen::Vector3d> hook_point_m_, hook_point_mps_, hook_point_now_m_;
+  std::vector<std::uint32_t> hook_first_leg_, hook_leg_count_;
+  std::vector<char> hook_active_;
+  // The legs as structure of arrays like the ties (two at a time in one fused pass; padded to an
+  // even count by a leg of k = 0 that never pulls): node, hook, rest, backbone, arms (ArmBlocks),
+  // the extension its arms last moved to, knots (empty unless a leg has friction), and the step
+  // means. Legs from legs_started_ on have not been advanced yet.
+  std::size_t leg_count_ = 0;                  // real legs; the arrays hold leg_count_ rounded up to even
+  std::vector<std::uint32_t> leg_node_, leg_hook_;
+  std::vector<double> leg_rest_m_, leg_k_npm_, leg_arm_force_m_, leg_arm_ext_m_;
+  std::vector<Knot> leg_knots_;
+  std::vector<Eigen::Vector3d> leg_mean_force_n_;
+  std::vector<double> leg_mean_tension_n_;
+  std::size_t legs_started_ = 0;
   mutable double omega_cache_ = -1.0;
 };
 

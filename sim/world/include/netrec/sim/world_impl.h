@@ -97,8 +97,7 @@ struct World::Impl {
     Vector3d local;
     bool engaged = false;
     bool broken = false;
-    int tie = -1;       // soft: its first leg in the cloth's hooks (-1 = none)
-    int tie_count = 0;  // and its legs, consecutive from there (hook_hold.h)
+    int cloth_hook = -1;  // soft: its index among the cloth's hooks (-1 = none; legs: hook_hold.h)
   };
   std::vector<Hook> hooks;
   std::unique_ptr<btFixedConstraint> plate_hook;
