@@ -35,7 +35,9 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 // Ticks the recording thread may fall behind the loop before the loop waits for it: enough to
 // absorb a slow disk write or a busy second core, few enough that a killed run loses little
-// (docs/HIL.md).
+// (docs/HIL.md). The loop hands them over kTicksPerUnit at a time: waking the thread costs the
+// loop a system call (~10 us, 4 % of the whole loop once a tick; docs/PERFORMANCE.md, "Session 11").
+constexpr std::size_t kTicksPerUnit = 4;
 constexpr std::size_t kRecordingQueueTicks = 16;
 
 struct DrainOnExit {
@@ -77,7 +79,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
   // loop waits for a record. A killed lockstep run keeps every tick but the few still queued,
   // and the same seed reproduces those bit for bit. Declared first: the writers below use it
   // until they close.
-  lcmlog::WriteBehind recording(kRecordingQueueTicks);
+  lcmlog::WriteBehind recording(kRecordingQueueTicks / kTicksPerUnit);
   OutputFiles files(opt.out_dir, sc.hil.gnss_format, "can0", /*group_commit=*/true, &recording);
   {
     std::ofstream f(fs::path(opt.out_dir) / "scenario.toml");
@@ -208,7 +210,7 @@ nlohmann::json run_lockstep(const Scenario& sc, const RunOptions& opt) {
 #ifdef NETREC_HAVE_BUNDLE_WRITER
     if (bundle) post_bundle_tick(recording, *bundle, std::move(batch), truth, bundle_can_lines);
 #endif
-    recording.flush();  // the tick's jobs, as one unit
+    if ((k + 1) % kTicksPerUnit == 0) recording.flush();  // the last kTicksPerUnit ticks' jobs, as one unit
     t_io += since(c0);
 
     scorer.observe_truth(truth);
