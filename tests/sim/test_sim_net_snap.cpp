@@ -213,3 +213,42 @@ TEST(HookHold, LegsAreTheTwineBetweenTheCaughtPointAndTheCellCorners) {
   EXPECT_GT(net.leg_mean_tension_n(0, 0), 0.0);
   EXPECT_LE(net.leg_mean_tension_n(0, 0), legs[0].k_npm * stretch * (1 + 1e-9));
 }
+
+TEST(HookHold, EachHookPullsByItsOwnLegsUntilReleased) {
+  // Three hooks with 1, 3 and 2 legs (so the legs' arrays are padded within and after a block) on
+  // fixed nodes (massless: they do not move) of an elastic net: each leg pulls k (|x - p| - rest)
+  // toward its node while taut and nothing while slack, each hook's pull is its own legs' sum, and
+  // a released hook pulls nothing while the others keep theirs.
+  const std::vector<Vector3d> x{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {2, 2, 0}};
+  MassSpringNet net(x, std::vector<double>(x.size(), 0.0), {});
+  const std::array<Vector3d, 3> point{Vector3d(-1, 0, 0), Vector3d(0, -2, 0), Vector3d(0, 0, -3)};
+  const std::vector<std::vector<HookLeg>> legs{
+      {{0, 0.5, 100.0, {}}},
+      {{1, 1.0, 200.0, {}}, {2, 5.0, 300.0, {}}, {3, 2.0, 400.0, {}}},  // the second slack
+      {{4, 1.0, 500.0, {}}, {0, 2.5, 600.0, {}}}};
+  for (std::size_t h = 0; h < 3; ++h) EXPECT_EQ(net.add_hook(point[h], Vector3d::Zero(), legs[h]), h);
+  auto expected = [&](std::size_t h) {
+    Vector3d f = Vector3d::Zero();
+    for (const HookLeg& l : legs[h]) {
+      const Vector3d d = x[l.node] - point[h];
+      const double tension = std::max(0.0, l.k_npm * (d.norm() - l.rest_m));
+      f += tension * d.normalized();
+    }
+    return f;
+  };
+  net.advance(1e-3, Vector3d::Zero());
+  for (std::size_t h = 0; h < 3; ++h) {
+    EXPECT_LT((net.hook_mean_force_n(h) - expected(h)).norm(), 1e-9 * expected(h).norm()) << "hook " << h;
+    for (std::size_t j = 0; j < legs[h].size(); ++j) {
+      const HookLeg& l = legs[h][j];
+      EXPECT_NEAR(net.leg_mean_tension_n(h, j), std::max(0.0, l.k_npm * ((x[l.node] - point[h]).norm() - l.rest_m)), 1e-9)
+          << "hook " << h << " leg " << j;
+    }
+  }
+  EXPECT_EQ(net.leg_mean_tension_n(1, 1), 0.0);  // slack
+  net.release_hook(1);
+  net.advance(1e-3, Vector3d::Zero());
+  EXPECT_EQ(net.hook_mean_force_n(1), Vector3d::Zero());
+  EXPECT_LT((net.hook_mean_force_n(0) - expected(0)).norm(), 1e-9 * expected(0).norm());
+  EXPECT_LT((net.hook_mean_force_n(2) - expected(2)).norm(), 1e-9 * expected(2).norm());
+}
