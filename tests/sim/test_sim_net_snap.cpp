@@ -251,4 +251,12 @@ TEST(HookHold, EachHookPullsByItsOwnLegsUntilReleased) {
   EXPECT_EQ(net.hook_mean_force_n(1), Vector3d::Zero());
   EXPECT_LT((net.hook_mean_force_n(0) - expected(0)).norm(), 1e-9 * expected(0).norm());
   EXPECT_LT((net.hook_mean_force_n(2) - expected(2)).norm(), 1e-9 * expected(2).norm());
+  // A leg slack since it was added (its pair skipped while it stays so) pulls k e once it is drawn.
+  const HookLeg late{4, 3.0, 700.0, {}};
+  const std::size_t h3 = net.add_hook(Vector3d::Zero(), Vector3d::Zero(), {&late, 1});
+  net.advance(1e-3, Vector3d::Zero());
+  EXPECT_EQ(net.leg_mean_tension_n(h3, 0), 0.0);  // |d| = 2.83 m < 3 m
+  net.move_hook(h3, Vector3d(-1, -1, 0), Vector3d::Zero());
+  net.advance(1e-3, Vector3d::Zero());
+  EXPECT_NEAR(net.leg_mean_tension_n(h3, 0), 700.0 * (std::sqrt(18.0) - 3.0), 1e-9);
 }

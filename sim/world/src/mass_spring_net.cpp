@@ -339,6 +339,15 @@ void pull_cord(Cord& c, const Vector3d& x_node, Vector3d& f_node, double t_in_st
 
 }  // namespace
 
+namespace {
+
+// Below this |d|^2 a leg of rest L is slack beyond rounding: sqrt(|d|^2) < L however |d|^2 and
+// L^2 were rounded (a relative margin a million times the rounding's).
+double slack_len2_of(double rest_m) { return rest_m * rest_m * (1.0 - 1e-9); }
+constexpr double kPaddingSlackLen2M2 = 1.0 * (1.0 - 1e-9);  // the padding leg's rest, 1 m
+
+}  // namespace
+
 std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& point_mps, std::span<const HookLeg> legs) {
   const std::size_t hook = hook_count();
   hook_point_m_.push_back(point_m);
@@ -361,6 +370,8 @@ std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& poi
       leg_k_npm_.resize(i + 2, 0.0);
       leg_arm_force_m_.resize((i + 2) * static_cast<std::size_t>(arm_count), 0.0);
       leg_arm_ext_m_.resize(i + 2, 0.0);
+      leg_slack_len2_m2_.resize(i + 2, kPaddingSlackLen2M2);
+      leg_pair_untouched_.push_back(1);
       leg_mean_force_n_.resize(i + 2, Vector3d::Zero());
       leg_mean_tension_n_.resize(i + 2, 0.0);
       if (knots) leg_knots_.resize(i + 2, Knot{});
@@ -368,6 +379,7 @@ std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& poi
     leg_node_[i] = leg.node;
     leg_hook_[i] = static_cast<std::uint32_t>(hook);
     leg_rest_m_[i] = leg.rest_m;
+    leg_slack_len2_m2_[i] = slack_len2_of(leg.rest_m);
     leg_k_npm_[i] = leg.k_npm;
     for (int a = 0; a < arm_count; ++a) leg_arm_force_m_[arm_index(i, a, arm_count)] = 0.0;  // the padding's
     if (knots) leg_knots_[i] = leg.knot;
@@ -402,6 +414,15 @@ void MassSpringNet::start_new_legs() {
   for (std::size_t i = legs_started_; i < leg_count_; ++i) {
     const Vector3d d = x_[leg_node_[i]] - hook_point_now_m_[leg_hook_[i]];
     leg_arm_ext_m_[i] = std::max(std::sqrt(d.squaredNorm()) - leg_rest_m_[i], 0.0);
+  }
+  // Their pairs are untouched while every arm and extension in them is exactly +0 (a new leg's
+  // arms are; the padding leg it replaced may have moved its own).
+  const int arm_count = tie_step_.count;
+  auto is_plus_zero = [](double v) { return v == 0.0 && !std::signbit(v); };
+  for (std::size_t pair = legs_started_ / 2; pair < leg_pair_untouched_.size(); ++pair) {
+    bool zero = is_plus_zero(leg_arm_ext_m_[2 * pair]) && is_plus_zero(leg_arm_ext_m_[2 * pair + 1]);
+    for (int a = 0; a < 2 * arm_count; ++a) zero = zero && is_plus_zero(leg_arm_force_m_[2 * pair * static_cast<std::size_t>(arm_count) + static_cast<std::size_t>(a)]);
+    leg_pair_untouched_[pair] = zero ? 1 : 0;
   }
   legs_started_ = leg_count_;
 }
@@ -444,6 +465,8 @@ void MassSpringNet::leg_forces_fused(double weight) {
   double* mean_tension_n = leg_mean_tension_n_.data();
   const int arm_count = tie_step_.count;
   const std::size_t slots = leg_node_.size();
+  char* untouched = leg_pair_untouched_.data();
+  const double* slack_len2_m2 = leg_slack_len2_m2_.data();
 #if defined(__SSE2__)
   __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
   for (int a = 0; a < arm_count; ++a) {
@@ -453,7 +476,14 @@ void MassSpringNet::leg_forces_fused(double weight) {
   const __m128d zero = _mm_setzero_pd(), weight_2 = _mm_set1_pd(weight);
   for (std::size_t i = 0; i < slots; i += 2) {
     const PairDelta d = pair_delta(p[hook[i]], x[node[i]], p[hook[i + 1]], x[node[i + 1]]);
-    const __m128d len_m = _mm_sqrt_pd(squared_norm(d)), e_m = _mm_sub_pd(len_m, _mm_loadu_pd(rest_m + i));
+    const __m128d len2_m2 = squared_norm(d);
+    // Two legs that have never been taut (arms and extension exactly +0) and are slack beyond
+    // rounding: their update is the identity (ext = max(e, 0) = +0, de = +0, q = +0, no pull).
+    if (untouched[i / 2]) {
+      if (_mm_movemask_pd(_mm_cmplt_pd(len2_m2, _mm_loadu_pd(slack_len2_m2 + i))) == 3) continue;
+      untouched[i / 2] = 0;
+    }
+    const __m128d len_m = _mm_sqrt_pd(len2_m2), e_m = _mm_sub_pd(len_m, _mm_loadu_pd(rest_m + i));
     const __m128d ep_m = max_pd(e_m, zero);
     const __m128d de_m = _mm_sub_pd(ep_m, _mm_loadu_pd(arm_ext_m + i));
     _mm_storeu_pd(arm_ext_m + i, ep_m);
@@ -473,6 +503,11 @@ void MassSpringNet::leg_forces_fused(double weight) {
   // The same operations one leg at a time.
   for (std::size_t i = 0; i < slots; ++i) {
     const Vector3d d = x[node[i]] - p[hook[i]];
+    if (untouched[i / 2]) {  // as above, per pair
+      const Vector3d d_other = x[node[i ^ 1u]] - p[hook[i ^ 1u]];
+      if (d.squaredNorm() < slack_len2_m2[i] && d_other.squaredNorm() < slack_len2_m2[i ^ 1u]) continue;
+      untouched[i / 2] = 0;
+    }
     const double len = std::sqrt(d.squaredNorm()), e = len - rest_m[i];
     const double q = advance_arms(tie_step_, arm_force_m, arm_ext_m[i], i, std::max(e, 0.0));
     const double tension = std::max(k_npm[i] * (e + q) + 0.0, 0.0);

@@ -215,6 +215,11 @@ class MassSpringNet {
   std::size_t leg_count_ = 0;                  // real legs; the arrays hold leg_count_ rounded up to even
   std::vector<std::uint32_t> leg_node_, leg_hook_;
   std::vector<double> leg_rest_m_, leg_k_npm_, leg_arm_force_m_, leg_arm_ext_m_;
+  // Per leg, |d|^2 below which it is slack beyond rounding; per pair, whether neither leg has yet
+  // been taut (all arms and extensions exactly +0): the pass skips such a pair while both stay
+  // slack, its update being the identity (60 % of the pairs in a hung catch).
+  std::vector<double> leg_slack_len2_m2_;
+  std::vector<char> leg_pair_untouched_;
   std::vector<Knot> leg_knots_;
   std::vector<Eigen::Vector3d> leg_mean_force_n_;
   std::vector<double> leg_mean_tension_n_;
