@@ -192,9 +192,9 @@ class MassSpringNet {
   // The ties as structure of arrays, padded to an even count so that tie_forces() takes them two
   // at a time in one fused SSE2 pass (80 % of a fine net's time is there): their nodes, rest
   // lengths and backbone stiffnesses (a padding tie joins node 0 to itself with rest 1 m, so it is
-  // always slack and never scatters), their arms (ArmBlocks below), the extension each tie's arms
-  // last moved to, and whether they have started (all ties start at the first tie_forces(): each
-  // call moves every tie's arms).
+  // always slack and never scatters), their arms (in pair blocks: arm_index in the .cpp), the
+  // extension each tie's arms last moved to, and whether they have started (all ties start at the
+  // first tie_forces(): each call moves every tie's arms).
   std::size_t tie_stride_ = 0;                 // ties_.size() rounded up to even
   std::vector<std::uint32_t> tie_a_, tie_b_;
   std::vector<double> tie_rest_m_, tie_k_npm_;
@@ -209,7 +209,7 @@ class MassSpringNet {
   std::vector<std::uint32_t> hook_first_leg_, hook_leg_count_;
   std::vector<char> hook_active_;
   // The legs as structure of arrays like the ties (two at a time in one fused pass; padded to an
-  // even count by a leg of k = 0 that never pulls): node, hook, rest, backbone, arms (ArmBlocks),
+  // even count by a leg of k = 0 that never pulls): node, hook, rest, backbone, arms (pair blocks),
   // the extension its arms last moved to, knots (empty unless a leg has friction), and the step
   // means. Legs from legs_started_ on have not been advanced yet.
   std::size_t leg_count_ = 0;                  // real legs; the arrays hold leg_count_ rounded up to even
