@@ -337,16 +337,28 @@ void pull_cord(Cord& c, const Vector3d& x_node, Vector3d& f_node, double t_in_st
   c.mean_tension_n += weight * tension;
 }
 
-}  // namespace
-
-namespace {
-
 // Below this |d|^2 a leg of rest L is slack beyond rounding: sqrt(|d|^2) < L however |d|^2 and
 // L^2 were rounded (a relative margin a million times the rounding's).
 double slack_len2_of(double rest_m) { return rest_m * rest_m * (1.0 - 1e-9); }
 constexpr double kPaddingSlackLen2M2 = 1.0 * (1.0 - 1e-9);  // the padding leg's rest, 1 m
 
 }  // namespace
+
+void MassSpringNet::append_leg_pair(bool knots) {
+  // Two slots: the next leg and a padding leg (k = 0 never pulls) until a leg takes it.
+  const std::size_t n = leg_node_.size() + 2;
+  leg_node_.resize(n, 0);
+  leg_hook_.resize(n, 0);
+  leg_rest_m_.resize(n, 1.0);
+  leg_k_npm_.resize(n, 0.0);
+  leg_arm_force_m_.resize(n * static_cast<std::size_t>(tie_arms_.count), 0.0);
+  leg_arm_ext_m_.resize(n, 0.0);
+  leg_slack_len2_m2_.resize(n, kPaddingSlackLen2M2);
+  leg_pair_untouched_.push_back(1);
+  leg_mean_force_n_.resize(n, Vector3d::Zero());
+  leg_mean_tension_n_.resize(n, 0.0);
+  if (knots) leg_knots_.resize(n, Knot{});
+}
 
 std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& point_mps, std::span<const HookLeg> legs) {
   const std::size_t hook = hook_count();
@@ -363,19 +375,7 @@ std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& poi
   const int arm_count = tie_arms_.count;
   for (const HookLeg& leg : legs) {
     const std::size_t i = leg_count_++;
-    if (i == leg_node_.size()) {  // a new pair: this leg and a padding leg (k = 0 never pulls)
-      leg_node_.resize(i + 2, 0);
-      leg_hook_.resize(i + 2, 0);
-      leg_rest_m_.resize(i + 2, 1.0);
-      leg_k_npm_.resize(i + 2, 0.0);
-      leg_arm_force_m_.resize((i + 2) * static_cast<std::size_t>(arm_count), 0.0);
-      leg_arm_ext_m_.resize(i + 2, 0.0);
-      leg_slack_len2_m2_.resize(i + 2, kPaddingSlackLen2M2);
-      leg_pair_untouched_.push_back(1);
-      leg_mean_force_n_.resize(i + 2, Vector3d::Zero());
-      leg_mean_tension_n_.resize(i + 2, 0.0);
-      if (knots) leg_knots_.resize(i + 2, Knot{});
-    }
+    if (i == leg_node_.size()) append_leg_pair(knots);
     leg_node_[i] = leg.node;
     leg_hook_[i] = static_cast<std::uint32_t>(hook);
     leg_rest_m_[i] = leg.rest_m;
@@ -417,7 +417,7 @@ void MassSpringNet::start_new_legs() {
   }
   // Their pairs are untouched while every arm and extension in them is exactly +0 (a new leg's
   // arms are; the padding leg it replaced may have moved its own).
-  const int arm_count = tie_step_.count;
+  const int arm_count = tie_arms_.count;
   auto is_plus_zero = [](double v) { return v == 0.0 && !std::signbit(v); };
   for (std::size_t pair = legs_started_ / 2; pair < leg_pair_untouched_.size(); ++pair) {
     bool zero = is_plus_zero(leg_arm_ext_m_[2 * pair]) && is_plus_zero(leg_arm_ext_m_[2 * pair + 1]);

@@ -182,6 +182,7 @@ class MassSpringNet {
   void leg_forces_fused(double weight);
   void leg_forces_with_knots(double weight);
   void start_new_legs();
+  void append_leg_pair(bool knots);
   void prepare_arm_steps(double h_sub_s);
 
   std::vector<Eigen::Vector3d> x_, v_, f_, f_ext_;
