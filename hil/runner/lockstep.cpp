@@ -36,7 +36,7 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // Ticks the recording thread may fall behind the loop before the loop waits for it: enough to
 // absorb a slow disk write or a busy second core, few enough that a killed run loses little
 // (docs/HIL.md). The loop hands them over kTicksPerUnit at a time: waking the thread costs the
-// loop a system call (~10 us, 4 % of the whole loop once a tick; docs/PERFORMANCE.md, "Session 11").
+// loop a system call (~10 us, ~3 % of the whole loop once a tick; docs/PERFORMANCE.md, "Session 11").
 constexpr std::size_t kTicksPerUnit = 4;
 constexpr std::size_t kRecordingQueueTicks = 16;
 

@@ -104,11 +104,8 @@ double MassSpringNet::omega_max_radps() const {
     row[t.b] += k * (wb + cross);
   }
   for (const Cord& c : cords_) row[c.node] += (c.k_npm * c.arms.instantaneous_ratio() + c.knot.tangent_k_npm()) * w_[c.node];  // the rigid end does not move
-  for (std::size_t h = 0; h < hook_count(); ++h) {  // as a cord: the rigid end does not move
-    if (!hook_active_[h]) continue;
-    for (std::size_t i = hook_first_leg_[h]; i < hook_first_leg_[h] + hook_leg_count_[h]; ++i)
-      row[leg_node_[i]] += (leg_k_npm_[i] * tie_arms_.instantaneous_ratio() + (leg_knots_.empty() ? 0.0 : leg_knots_[i].tangent_k_npm())) * w_[leg_node_[i]];
-  }
+  for (std::size_t i = 0; i < leg_count_; ++i)  // as a cord: the rigid end does not move (a released leg adds 0)
+    row[leg_node_[i]] += (leg_k_npm_[i] * tie_arms_.instantaneous_ratio() + (leg_knots_.empty() ? 0.0 : leg_knots_[i].tangent_k_npm())) * w_[leg_node_[i]];
   double lam = 0.0;
   for (double r : row) lam = std::max(lam, r);
   omega_cache_ = std::sqrt(lam);
@@ -202,18 +199,30 @@ inline void scatter_tie(Vector3d& f_a_n, Vector3d& f_b_n, __m128d s_npm, __m128d
   _mm_store_sd(f_b_n.data() + 2, _mm_sub_sd(_mm_load_sd(f_b_n.data() + 2), fu_z));
 }
 
-// A pair's arms (arm_index: arm a of both at pair_arms_m + 2 a) moved by de_m (per lane) over one
-// sub-step; their sum per unit k, summed from 0 in arm order as ArmState::advance does.
-inline __m128d advance_arm_pair(const __m128d* decay, const __m128d* gain, int count, double* pair_arms_m, __m128d de_m) {
-  __m128d q_m = _mm_setzero_pd();
-  for (int a = 0; a < count; ++a) {
-    double* arm = pair_arms_m + 2 * a;
-    const __m128d arm_m = _mm_add_pd(_mm_mul_pd(decay[a], _mm_loadu_pd(arm)), _mm_mul_pd(gain[a], de_m));
-    _mm_storeu_pd(arm, arm_m);
-    q_m = _mm_add_pd(q_m, arm_m);
+// An ArmStep in both lanes, for the fused passes (count 0: no arms).
+struct PairArmStep {
+  int count = 0;
+  __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
+  PairArmStep(const ArmStep& s, int arm_count) : count(arm_count) {
+    for (int a = 0; a < count; ++a) {
+      decay[a] = _mm_set1_pd(s.decay[static_cast<std::size_t>(a)]);
+      gain[a] = _mm_set1_pd(s.gain[static_cast<std::size_t>(a)]);
+    }
   }
-  return q_m;
-}
+  // Pair i's arms (arm_index: arm a of both lanes side by side) moved by de_m (per lane) over one
+  // sub-step; their sum per unit k, summed from 0 in arm order as ArmState::advance does.
+  __m128d advance(double* arm_force_m, std::size_t i, __m128d de_m) const {
+    double* pair_arms_m = arm_force_m + i * static_cast<std::size_t>(count);
+    __m128d q_m = _mm_setzero_pd();
+    for (int a = 0; a < count; ++a) {
+      double* arm = pair_arms_m + 2 * a;
+      const __m128d arm_m = _mm_add_pd(_mm_mul_pd(decay[a], _mm_loadu_pd(arm)), _mm_mul_pd(gain[a], de_m));
+      _mm_storeu_pd(arm, arm_m);
+      q_m = _mm_add_pd(q_m, arm_m);
+    }
+    return q_m;
+  }
+};
 
 // Both lanes of d = x_b - x_a for the points (a0, b0) and (a1, b1): its x, y and z per lane, and
 // each lane's (x, y) pair and z for its scatter.
@@ -264,16 +273,11 @@ void MassSpringNet::tie_forces_fused() {
   const double *rest_m = tie_rest_m_.data(), *k_npm = tie_k_npm_.data();
   double *arm_force_m = tie_arm_force_m_.data(), *arm_ext_m = tie_arm_ext_m_.data();
   const std::size_t stride = tie_stride_;
-  const int arm_count = kArms ? tie_step_.count : 0;
   // Until the arms have started they start where they are (de = 0, as ext = e before de = e - ext).
   const bool started = tie_arms_started_;
   if (kArms) tie_arms_started_ = true;
 #if defined(__SSE2__)
-  __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
-  for (int a = 0; a < arm_count; ++a) {
-    decay[a] = _mm_set1_pd(tie_step_.decay[static_cast<std::size_t>(a)]);
-    gain[a] = _mm_set1_pd(tie_step_.gain[static_cast<std::size_t>(a)]);
-  }
+  const PairArmStep arms(tie_step_, kArms ? tie_step_.count : 0);
   const __m128d zero = _mm_setzero_pd();
   for (std::size_t i = 0; i < stride; i += 2) {
     const PairDelta d = pair_delta(x[node_a[i]], x[node_b[i]], x[node_a[i + 1]], x[node_b[i + 1]]);
@@ -285,7 +289,7 @@ void MassSpringNet::tie_forces_fused() {
       const __m128d ep_m = max_pd(e_m, zero);  // e = len - rest is never -0 (x - x is +0)
       const __m128d de_m = _mm_sub_pd(ep_m, started ? _mm_loadu_pd(arm_ext_m + i) : ep_m);
       _mm_storeu_pd(arm_ext_m + i, ep_m);
-      stretch_m = _mm_add_pd(e_m, advance_arm_pair(decay, gain, arm_count, arm_force_m + i * static_cast<std::size_t>(arm_count), de_m));
+      stretch_m = _mm_add_pd(e_m, arms.advance(arm_force_m, i, de_m));
     }
     // Tension per metre of d; 0 unless e > 0. (A padding tie, node 0 to itself, divides 0 by 0
     // here and is masked like any slack tie.)
@@ -304,15 +308,9 @@ void MassSpringNet::tie_forces_fused() {
     const double len2 = d.squaredNorm(), len = std::sqrt(len2), e = len - rest_m[i];
     double stretch = e;
     if constexpr (kArms) {
-      const double ep = std::max(e, 0.0), de = ep - (started ? arm_ext_m[i] : ep);
-      arm_ext_m[i] = ep;
-      double q = 0.0;
-      for (int a = 0; a < arm_count; ++a) {
-        double& arm = arm_force_m[arm_index(i, a, arm_count)];
-        arm = tie_step_.decay[static_cast<std::size_t>(a)] * arm + tie_step_.gain[static_cast<std::size_t>(a)] * de;
-        q += arm;
-      }
-      stretch = e + q;
+      const double ep = std::max(e, 0.0);
+      if (!started) arm_ext_m[i] = ep;
+      stretch = e + advance_arms(tie_step_, arm_force_m, arm_ext_m[i], i, ep);
     }
     if (e <= 0 || (!kArms && len2 <= rest_m[i] * rest_m[i])) continue;
     const Vector3d fu = (std::max(k_npm[i] * stretch + 0.0, 0.0) / len) * d;
@@ -339,8 +337,8 @@ void pull_cord(Cord& c, const Vector3d& x_node, Vector3d& f_node, double t_in_st
 
 // Below this |d|^2 a leg of rest L is slack beyond rounding: sqrt(|d|^2) < L however |d|^2 and
 // L^2 were rounded (a relative margin a million times the rounding's).
-double slack_len2_of(double rest_m) { return rest_m * rest_m * (1.0 - 1e-9); }
-constexpr double kPaddingSlackLen2M2 = 1.0 * (1.0 - 1e-9);  // the padding leg's rest, 1 m
+constexpr double slack_len2_of(double rest_m) { return rest_m * rest_m * (1.0 - 1e-9); }
+constexpr double kPaddingLegRestM = 1.0;  // a padding leg: node 0 to hook 0, k = 0
 
 }  // namespace
 
@@ -349,11 +347,11 @@ void MassSpringNet::append_leg_pair(bool knots) {
   const std::size_t n = leg_node_.size() + 2;
   leg_node_.resize(n, 0);
   leg_hook_.resize(n, 0);
-  leg_rest_m_.resize(n, 1.0);
+  leg_rest_m_.resize(n, kPaddingLegRestM);
   leg_k_npm_.resize(n, 0.0);
   leg_arm_force_m_.resize(n * static_cast<std::size_t>(tie_arms_.count), 0.0);
   leg_arm_ext_m_.resize(n, 0.0);
-  leg_slack_len2_m2_.resize(n, kPaddingSlackLen2M2);
+  leg_slack_len2_m2_.resize(n, slack_len2_of(kPaddingLegRestM));
   leg_pair_untouched_.push_back(1);
   leg_mean_force_n_.resize(n, Vector3d::Zero());
   leg_mean_tension_n_.resize(n, 0.0);
@@ -366,8 +364,6 @@ std::size_t MassSpringNet::add_hook(const Vector3d& point_m, const Vector3d& poi
   hook_point_mps_.push_back(point_mps);
   hook_point_now_m_.push_back(point_m);
   hook_first_leg_.push_back(static_cast<std::uint32_t>(leg_count_));
-  hook_leg_count_.push_back(static_cast<std::uint32_t>(legs.size()));
-  hook_active_.push_back(1);
   // The knots: none until a leg has friction, then one per slot.
   const bool knots = !leg_knots_.empty() ||
                      std::any_of(legs.begin(), legs.end(), [](const HookLeg& l) { return l.knot.friction_ratio > 0; });
@@ -393,15 +389,22 @@ void MassSpringNet::move_hook(std::size_t hook, const Vector3d& point_m, const V
   hook_point_mps_[hook] = point_mps;
 }
 
+std::size_t MassSpringNet::legs_end(std::size_t hook) const {
+  return hook + 1 < hook_count() ? hook_first_leg_[hook + 1] : leg_count_;
+}
+
 void MassSpringNet::release_hook(std::size_t hook) {
-  hook_active_[hook] = 0;
-  for (std::size_t i = hook_first_leg_[hook]; i < hook_first_leg_[hook] + hook_leg_count_[hook]; ++i) leg_k_npm_[i] = 0.0;
+  // Its legs become the padding's kind, elements that never pull and add nothing to the bound.
+  for (std::size_t i = hook_first_leg_[hook]; i < legs_end(hook); ++i) {
+    leg_k_npm_[i] = 0.0;
+    if (!leg_knots_.empty()) leg_knots_[i] = Knot{};
+  }
   omega_cache_ = -1.0;
 }
 
 Vector3d MassSpringNet::hook_mean_force_n(std::size_t hook) const {
   Vector3d f = Vector3d::Zero();
-  for (std::size_t i = hook_first_leg_[hook]; i < hook_first_leg_[hook] + hook_leg_count_[hook]; ++i) f += leg_mean_force_n_[i];
+  for (std::size_t i = hook_first_leg_[hook]; i < legs_end(hook); ++i) f += leg_mean_force_n_[i];
   return f;
 }
 
@@ -421,7 +424,8 @@ void MassSpringNet::start_new_legs() {
   auto is_plus_zero = [](double v) { return v == 0.0 && !std::signbit(v); };
   for (std::size_t pair = legs_started_ / 2; pair < leg_pair_untouched_.size(); ++pair) {
     bool zero = is_plus_zero(leg_arm_ext_m_[2 * pair]) && is_plus_zero(leg_arm_ext_m_[2 * pair + 1]);
-    for (int a = 0; a < 2 * arm_count; ++a) zero = zero && is_plus_zero(leg_arm_force_m_[2 * pair * static_cast<std::size_t>(arm_count) + static_cast<std::size_t>(a)]);
+    for (int a = 0; a < arm_count; ++a)
+      for (std::size_t lane = 0; lane < 2; ++lane) zero = zero && is_plus_zero(leg_arm_force_m_[arm_index(2 * pair + lane, a, arm_count)]);
     leg_pair_untouched_[pair] = zero ? 1 : 0;
   }
   legs_started_ = leg_count_;
@@ -463,16 +467,11 @@ void MassSpringNet::leg_forces_fused(double weight) {
   double *arm_force_m = leg_arm_force_m_.data(), *arm_ext_m = leg_arm_ext_m_.data();
   Vector3d* mean_force_n = leg_mean_force_n_.data();
   double* mean_tension_n = leg_mean_tension_n_.data();
-  const int arm_count = tie_step_.count;
   const std::size_t slots = leg_node_.size();
   char* untouched = leg_pair_untouched_.data();
   const double* slack_len2_m2 = leg_slack_len2_m2_.data();
 #if defined(__SSE2__)
-  __m128d decay[MaxwellArms::kMaxArms], gain[MaxwellArms::kMaxArms];
-  for (int a = 0; a < arm_count; ++a) {
-    decay[a] = _mm_set1_pd(tie_step_.decay[static_cast<std::size_t>(a)]);
-    gain[a] = _mm_set1_pd(tie_step_.gain[static_cast<std::size_t>(a)]);
-  }
+  const PairArmStep arms(tie_step_, tie_step_.count);
   const __m128d zero = _mm_setzero_pd(), weight_2 = _mm_set1_pd(weight);
   for (std::size_t i = 0; i < slots; i += 2) {
     const PairDelta d = pair_delta(p[hook[i]], x[node[i]], p[hook[i + 1]], x[node[i + 1]]);
@@ -487,7 +486,7 @@ void MassSpringNet::leg_forces_fused(double weight) {
     const __m128d ep_m = max_pd(e_m, zero);
     const __m128d de_m = _mm_sub_pd(ep_m, _mm_loadu_pd(arm_ext_m + i));
     _mm_storeu_pd(arm_ext_m + i, ep_m);
-    const __m128d q_m = advance_arm_pair(decay, gain, arm_count, arm_force_m + i * static_cast<std::size_t>(arm_count), de_m);
+    const __m128d q_m = arms.advance(arm_force_m, i, de_m);
     const __m128d tension_n = max_pd(_mm_add_pd(_mm_mul_pd(_mm_loadu_pd(k_npm + i), _mm_add_pd(e_m, q_m)), zero), zero);
     // The scalar loop pulled while e > 0 and T > 0 (a released leg and the padding have k = 0).
     const int pulls = _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(e_m, zero), _mm_cmpgt_pd(tension_n, zero)));

@@ -205,10 +205,11 @@ class MassSpringNet {
   std::vector<ArmStep> cord_steps_;
   double arm_step_h_s_ = -1.0;
   std::vector<Cord> cords_;
-  // The hooks: rigid points, each with its legs consecutive in the legs' arrays from its first.
+  // The hooks: rigid points, each with its legs consecutive in the legs' arrays from its first to
+  // the next hook's (legs_end); a released hook's legs have k = 0 and no knot.
   std::vector<Eigen::Vector3d> hook_point_m_, hook_point_mps_, hook_point_now_m_;
-  std::vector<std::uint32_t> hook_first_leg_, hook_leg_count_;
-  std::vector<char> hook_active_;
+  std::vector<std::uint32_t> hook_first_leg_;
+  std::size_t legs_end(std::size_t hook) const;
   // The legs as structure of arrays like the ties (two at a time in one fused pass; padded to an
   // even count by a leg of k = 0 that never pulls): node, hook, rest, backbone, arms (pair blocks),
   // the extension its arms last moved to, knots (empty unless a leg has friction), and the step
